@@ -9,6 +9,7 @@
 //! (gusts, commands, integration) and [`run`] (`doublet run`) make the time simulation.
 
 pub mod aero;
+pub mod export;
 pub mod files;
 pub mod flutter;
 pub mod geometry;

@@ -94,6 +94,31 @@ enum Command {
         #[arg(long, value_name = "I/N", value_parser = doublet::sweep::parse_shard)]
         shard: Option<doublet::sweep::Shard>,
     },
+    /// Write the continuous state space of a scenario with a [structure] table for control-law
+    /// design (GAF sweep, Roger fit, state space; no time simulation): A, B, C, D, state, input
+    /// and output names and units, flight condition, lags, semichord, Mach and time step, as
+    /// model.json (the one `doublet run` writes), model.npz (numpy) or model.mat (MATLAB
+    /// level 5); optionally reduced by balanced or modal truncation, with its error bound.
+    Export {
+        /// Scenario file (TOML) with [structure], [flight] and [simulation] (as for `run`).
+        file: PathBuf,
+        /// File form: json (model.json), npz (model.npz) or mat (model.mat).
+        #[arg(long, value_name = "json|npz|mat")]
+        format: String,
+        /// Output folder [default: logs/<scenario name>].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Reduce the model: balanced (truncation to --order N states, A must be stable) or
+        /// modal (keep the eigenmodes with |λ| <= --band rad/s).
+        #[arg(long, value_name = "balanced|modal")]
+        reduce: Option<String>,
+        /// States kept by --reduce balanced (1 to the model's number of states).
+        #[arg(long, value_name = "N", allow_negative_numbers = true)]
+        order: Option<i64>,
+        /// Band (rad/s, > 0) of --reduce modal: the eigenmodes with |λ| <= band are kept.
+        #[arg(long, value_name = "RAD_PER_S", allow_negative_numbers = true)]
+        band: Option<f64>,
+    },
     /// Merge the shard summaries (sweep_summary.shard-i-of-n.json) of a sharded sweep in DIR
     /// into sweep_summary.json and sweep_summary.csv.
     SweepSummary {
@@ -125,6 +150,14 @@ fn main() -> ExitCode {
         } => doublet::flutter::report::run(&file, json, out, no_files),
         Command::Run { file, out, shard } => doublet::sweep::run_command(&file, out, shard),
         Command::SweepSummary { dir } => doublet::sweep::merge_command(&dir),
+        Command::Export {
+            file,
+            format,
+            out,
+            reduce,
+            order,
+            band,
+        } => doublet::export::run(&file, &format, out, reduce.as_deref(), order, band),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,6 +9,8 @@
 //!   (zero-order hold) from the sample at the step's start, so integrating model.json on them
 //!   reproduces the outputs;
 //! - `response_<output>.svg`: every output against time;
+//! - `states.csv`: `time`, then the state vector x(t) (names as model.json's `states`), the
+//!   state the outputs of the same row are C x + D u of;
 //! - `summary.json`: peaks (max, min, largest magnitude and their times) of every output,
 //!   the settings, the fit error and the stability margin.
 //! - `run.mcap`: the same inputs and outputs, events and metadata for Foxglove / Lichtblick
@@ -97,6 +99,10 @@ fn commands_at(setup: &RunSetup, t: f64) -> Vec<f64> {
     v
 }
 
+/// How the warning of a model unstable at the flight condition begins (the logs turn it into
+/// a flutter-warning event).
+pub const UNSTABLE_WARNING: &str = "the aeroelastic model is unstable at this flight condition";
+
 /// Everything a run produced.
 pub struct RunResult {
     pub model: StateSpace,
@@ -105,6 +111,8 @@ pub struct RunResult {
     /// Per time: the inputs fed, then the outputs.
     pub inputs: Vec<DVector<f64>>,
     pub outputs: Vec<DVector<f64>>,
+    /// Per time: the state vector x(t_k) (the outputs are C x + D u of these).
+    pub states: Vec<DVector<f64>>,
     pub interrupted: bool,
     pub max_real_eigenvalue: f64,
     /// With `[feedback]`: of the continuous closed loop.
@@ -132,7 +140,16 @@ pub fn fit_aero(scenario: &Scenario, progress: bool) -> anyhow::Result<rfa::Fit>
     let ks = scenario.rfa.k_samples();
     let table = gaf::sweep(&scenario.model, &ks, progress);
     let samples = Samples::from_gaf(&table);
-    rfa::fit(&samples, &scenario.rfa).with_context(|| format!("{}", scenario.file.display()))
+    let context = || format!("{}", scenario.file.display());
+    let mut fit = rfa::fit(&samples, &scenario.rfa).with_context(context)?;
+    // The wing of the logs needs every element's pressure in time: fit it with the same lags.
+    if scenario.run.as_ref().is_some_and(|s| s.log.wing) {
+        let mut by_k: Vec<_> = table.samples.iter().collect();
+        by_k.sort_by(|a, b| a.k.total_cmp(&b.k));
+        let pressure: Vec<_> = by_k.iter().map(|s| s.pressure.clone()).collect();
+        fit.pressure = Some(rfa::pressure::fit_pressures(&fit, &pressure).with_context(context)?);
+    }
+    Ok(fit)
 }
 
 /// The state space of a scenario with a `[structure]` table from an existing fit (the one
@@ -206,8 +223,8 @@ pub fn simulate_with_fit(
     let max_re = model.max_real_eigenvalue();
     if max_re > 0.0 {
         warnings.push(format!(
-            "the aeroelastic model is unstable at this flight condition (largest eigenvalue real \
-             part {max_re:.4} 1/s): flutter or divergence; the response grows"
+            "{UNSTABLE_WARNING} (largest eigenvalue real part {max_re:.4} 1/s): flutter or \
+             divergence; the response grows"
         ));
     }
     let feedback = match &setup.feedback {
@@ -246,6 +263,7 @@ pub fn simulate_with_fit(
     bar.set_message(format!("simulating {} s", setup.duration));
     let mut x = DVector::<f64>::zeros(model.states.len());
     let (mut times, mut inputs, mut outputs) = (Vec::new(), Vec::new(), Vec::new());
+    let mut states = Vec::new();
     let mut interrupted = false;
     for k in 0..=steps {
         let t = k as f64 * dt;
@@ -259,6 +277,7 @@ pub fn simulate_with_fit(
         let y = &model.c * &x + &model.d * &u;
         times.push(t);
         outputs.push(y);
+        states.push(x.clone());
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
             inputs.push(u);
@@ -286,6 +305,7 @@ pub fn simulate_with_fit(
         times,
         inputs,
         outputs,
+        states,
         interrupted,
         max_real_eigenvalue: max_re,
         closed_loop_max_real_eigenvalue: closed_loop_max_re,
@@ -303,7 +323,12 @@ fn matrix_json(m: &nalgebra::DMatrix<f64>) -> Value {
 
 /// model.json (see the module documentation).
 pub fn model_json(scenario: &Scenario, result: &RunResult) -> Value {
-    let m = &result.model;
+    model_value(scenario, &result.model, &result.fit)
+}
+
+/// The model.json object of a state space `m` built from `fit` for `scenario`, without a time
+/// simulation (`doublet export` writes it as is, or for a reduced `m`).
+pub fn model_value(scenario: &Scenario, m: &StateSpace, fit: &rfa::Fit) -> Value {
     let names = |s: &[statespace::Signal]| s.iter().map(|s| s.name.clone()).collect::<Vec<_>>();
     let mut units = Map::new();
     for s in m.states.iter().chain(&m.inputs).chain(&m.outputs) {
@@ -329,8 +354,8 @@ pub fn model_json(scenario: &Scenario, result: &RunResult) -> Value {
             "altitude": s.flight.altitude,
             "dynamic_pressure": s.flight.dynamic_pressure(),
         })),
-        "lags": result.fit.lags,
-        "gust_lags": result.fit.gust_lags,
+        "lags": fit.lags,
+        "gust_lags": fit.gust_lags,
         "feedback": setup.and_then(|s| s.feedback.as_ref()).map(|g| json!({
             "inputs": g.inputs, "outputs": g.outputs, "states": g.states, "K": g.k,
             "note": "open-loop A, B, C, D; the logged command inputs include K y"})),
@@ -437,6 +462,25 @@ pub fn timeseries_csv(result: &RunResult) -> String {
     s
 }
 
+/// states.csv: `time` (s), then every state of model.json in its order, in the same number
+/// format as timeseries.csv.
+pub fn states_csv(result: &RunResult) -> String {
+    let mut s = String::from("time");
+    for sig in &result.model.states {
+        s.push(',');
+        s.push_str(&sig.name);
+    }
+    s.push('\n');
+    for (t, x) in result.times.iter().zip(&result.states) {
+        let _ = write!(s, "{t}");
+        for v in x.iter() {
+            let _ = write!(s, ",{v:e}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
 /// Largest number of points drawn per curve (the plots thin a long log; the CSV keeps all).
 pub const PLOT_POINTS: usize = 4000;
 
@@ -470,7 +514,7 @@ fn write_plots(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::R
     Ok(())
 }
 
-/// Writes model.json, timeseries.csv, summary.json, run.mcap ([`crate::log::mcap`]) and the
+/// Writes model.json, timeseries.csv, states.csv, summary.json, run.mcap ([`crate::log::mcap`]) and the
 /// response plots to `dir`.
 pub fn write_files(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::Result<()> {
     let model = serde_json::to_string_pretty(&model_json(scenario, result))?;
@@ -479,11 +523,19 @@ pub fn write_files(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyho
         &dir.join("timeseries.csv"),
         timeseries_csv(result).as_bytes(),
     )?;
+    write_atomic(&dir.join("states.csv"), states_csv(result).as_bytes())?;
     write_atomic(
         &dir.join("summary.json"),
         serde_json::to_string_pretty(&summary_json(scenario, result))?.as_bytes(),
     )?;
-    crate::log::mcap::write_mcap(&dir.join("run.mcap"), scenario, result, &model)?;
+    let wing = crate::log::wing::frames(scenario, result)?;
+    crate::log::mcap::write_mcap(
+        &dir.join("run.mcap"),
+        scenario,
+        result,
+        wing.as_ref(),
+        &model,
+    )?;
     // The plots are a convenience: a failure (e.g. a diverged, non-finite response) is
     // reported but does not fail the run, whose data files are written.
     if let Err(e) = write_plots(dir, scenario, result) {

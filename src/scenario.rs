@@ -93,6 +93,8 @@ pub struct ScenarioFile {
     pub command: Vec<toml::Table>,
     /// Closed loop of `doublet run`: a gain file ([`crate::statespace::feedback`]).
     pub feedback: Option<FeedbackInput>,
+    /// What the run logs hold beyond the signals ([`crate::log`]).
+    pub log: Option<LogInput>,
     /// A parameter sweep of `doublet run`, checked and expanded by [`crate::sweep`]; the
     /// scenario itself is validated without it.
     pub sweep: Option<toml::Value>,
@@ -109,6 +111,27 @@ pub struct FlutterInput {
     pub n_airspeeds: Option<i64>,
     pub method: Option<String>,
     pub k: Option<Vec<f64>>,
+}
+
+/// `[log]`: the 3-D wing of the run logs.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogInput {
+    /// Log the deformed wing with its pressure colours (default true).
+    pub wing: Option<bool>,
+    /// Wing frames per second of simulated time (default [`DEFAULT_WING_FRAME_RATE`]).
+    pub wing_frame_rate: Option<f64>,
+}
+
+/// Default wing frames per simulated second: smooth replay of motions up to ~10 Hz.
+pub const DEFAULT_WING_FRAME_RATE: f64 = 30.0;
+
+/// The validated `[log]` table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogSettings {
+    pub wing: bool,
+    /// Frames per simulated second; a frame every round(1 / (rate dt)) steps, at least one.
+    pub wing_frame_rate: f64,
 }
 
 /// `[feedback]`.
@@ -296,6 +319,7 @@ pub struct RunSetup {
     pub commands: Vec<(usize, Command)>,
     /// The `[feedback]` gains (names resolved against the model at run time).
     pub feedback: Option<GainFile>,
+    pub log: LogSettings,
 }
 
 /// Largest number of time steps of a simulation: every sample is kept in memory and logged
@@ -529,6 +553,7 @@ impl Validator<'_> {
                 (input.gust.is_some(), "gust"),
                 (!input.command.is_empty(), "command"),
                 (input.feedback.is_some(), "feedback"),
+                (input.log.is_some(), "log"),
                 (input.sweep.is_some(), "sweep"),
             ] {
                 if present {
@@ -762,6 +787,7 @@ impl Validator<'_> {
             }
             None => None,
         };
+        let log = self.log(input.log.as_ref(), time_step)?;
         Ok(RunSetup {
             structure,
             scales,
@@ -777,6 +803,32 @@ impl Validator<'_> {
             gust,
             commands,
             feedback,
+            log,
+        })
+    }
+
+    /// `[log]`: the wing frame rate must be finite, > 0 and at most one frame per time step.
+    fn log(&self, input: Option<&LogInput>, time_step: f64) -> Checked<LogSettings> {
+        let wing = input.and_then(|l| l.wing).unwrap_or(true);
+        let rate = match input.and_then(|l| l.wing_frame_rate) {
+            Some(r) => {
+                let r = self.finite("log.wing_frame_rate", r)?;
+                if !(r > 0.0 && r <= 1.0 / time_step * (1.0 + 1e-9)) {
+                    return Err(self.error(
+                        "log.wing_frame_rate",
+                        format!(
+                            "must be > 0 and at most one frame per time step ({} 1/s), got {r}",
+                            1.0 / time_step
+                        ),
+                    ));
+                }
+                r
+            }
+            None => DEFAULT_WING_FRAME_RATE.min(1.0 / time_step),
+        };
+        Ok(LogSettings {
+            wing,
+            wing_frame_rate: rate,
         })
     }
 

@@ -6,7 +6,8 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
-use doublet::log::mcap::{CONTROL, EVENTS, GUST, LOADS, STRUCTURE, field_name};
+use doublet::log::channels::{AERO_STATES, CONTROL, EVENTS, GUST, LOADS, STRUCTURE, field_name};
+use doublet::log::mcap::{TF, WING};
 use doublet::run::{simulate, write_files};
 use doublet::scenario;
 
@@ -62,8 +63,18 @@ fn run_mcap_matches_timeseries() {
     write_files(&dir, &s, &result).unwrap();
     let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
     let (header, rows) = read_csv(&dir.join("timeseries.csv"));
+    let (state_header, state_rows) = read_csv(&dir.join("states.csv"));
     let n = rows.len();
     assert_eq!(n, result.times.len());
+    assert_eq!(state_rows.len(), n);
+    let lag_columns: Vec<(usize, &String)> = state_header
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| h.starts_with("lag."))
+        .collect();
+    assert_eq!(lag_columns.len(), 16, "4 lags for each of 4 GAF columns");
+    // 1.5 s at 30 frames/s: every round(1/(30 * 0.0005)) = 67 steps from 0.
+    let n_frames = (n - 1) / 67 + 1;
 
     // Summary, statistics, chunk indexes (seekable), schemas and channels.
     let summary = mcap::Summary::read(&bytes)
@@ -80,25 +91,45 @@ fn run_mcap_matches_timeseries() {
         .values()
         .map(|c| (c.topic.clone(), c.id))
         .collect();
-    for t in [STRUCTURE, LOADS, GUST, CONTROL, EVENTS] {
+    for t in [
+        STRUCTURE,
+        LOADS,
+        GUST,
+        CONTROL,
+        AERO_STATES,
+        EVENTS,
+        WING,
+        TF,
+    ] {
         let ch = &summary.channels[&topics[t]];
         assert_eq!(ch.message_encoding, "json", "{t}");
         let schema = ch.schema.as_ref().expect("a schema");
         assert_eq!(schema.encoding, "jsonschema", "{t}");
         let js: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
-        if t == EVENTS {
-            assert_eq!(schema.name, "foxglove.Log");
-        } else {
-            assert!(!js["properties"].as_object().unwrap().is_empty(), "{t}");
+        match t {
+            EVENTS => assert_eq!(schema.name, "foxglove.Log"),
+            WING => assert_eq!(schema.name, "foxglove.SceneUpdate"),
+            TF => assert_eq!(schema.name, "foxglove.FrameTransform"),
+            _ => assert!(!js["properties"].as_object().unwrap().is_empty(), "{t}"),
         }
+        assert_eq!(js["title"], schema.name.as_str(), "{t}");
     }
-    assert_eq!(stats.channel_count, 5);
-    for t in [STRUCTURE, LOADS, GUST, CONTROL] {
+    assert_eq!(stats.channel_count, 8);
+    for t in [STRUCTURE, LOADS, GUST, CONTROL, AERO_STATES] {
         assert_eq!(stats.channel_message_counts[&topics[t]], n as u64, "{t}");
+    }
+    for t in [WING, TF] {
+        assert_eq!(
+            stats.channel_message_counts[&topics[t]], n_frames as u64,
+            "{t}"
+        );
     }
     let n_events = stats.channel_message_counts[&topics[EVENTS]];
     assert!(n_events >= 2, "gust onset and peak root bending moment");
-    assert_eq!(stats.message_count, 4 * n as u64 + n_events);
+    assert_eq!(
+        stats.message_count,
+        5 * n as u64 + 2 * n_frames as u64 + n_events
+    );
     assert_eq!(stats.metadata_count, 2);
     assert_eq!(stats.attachment_count, 2);
     assert_eq!(summary.metadata_indexes.len(), 2);
@@ -130,6 +161,7 @@ fn run_mcap_matches_timeseries() {
     let mut last = 0u64;
     let mut events = Vec::new();
     let mut checked = 0usize;
+    let mut checked_states = 0usize;
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         assert!(m.log_time >= last, "log times in order");
@@ -144,6 +176,57 @@ fn run_mcap_matches_timeseries() {
                 + v["timestamp"]["nsec"].as_u64().unwrap();
             assert_eq!(ns, m.log_time);
             events.push(v["message"].as_str().unwrap().to_string());
+            continue;
+        }
+        if topic == WING || topic == TF {
+            let k = per_topic.entry(topic.clone()).or_default();
+            assert_eq!(
+                m.log_time,
+                (rows[67 * *k][0] * 1e9).round() as u64,
+                "{topic} {k}"
+            );
+            if topic == WING {
+                let entity = &v["entities"][0];
+                assert_eq!(entity["frame_id"], "wing");
+                let tri = &entity["triangles"][0];
+                let points = tri["points"].as_array().unwrap().len();
+                assert_eq!(points, 4 * s.model.mesh.elements.len());
+                assert_eq!(tri["colors"].as_array().unwrap().len(), points);
+                assert_eq!(tri["indices"].as_array().unwrap().len(), 6 * points / 4);
+                for key in [
+                    "arrows",
+                    "cubes",
+                    "spheres",
+                    "cylinders",
+                    "lines",
+                    "texts",
+                    "models",
+                ] {
+                    assert!(entity[key].as_array().unwrap().is_empty(), "{key}");
+                }
+            } else {
+                assert_eq!(v["parent_frame_id"], "world");
+                assert_eq!(v["child_frame_id"], "wing");
+                assert_eq!(v["rotation"]["w"], 1.0);
+            }
+            *k += 1;
+            continue;
+        }
+        if topic == AERO_STATES {
+            let k = per_topic.entry(topic.clone()).or_default();
+            let row = &state_rows[*k];
+            assert_eq!(m.log_time, (row[0] * 1e9).round() as u64);
+            let obj = v.as_object().unwrap();
+            assert_eq!(obj.len(), lag_columns.len());
+            for (c, name) in &lag_columns {
+                assert_eq!(
+                    obj[&field_name(name)].as_f64().unwrap(),
+                    row[*c],
+                    "{name} {k}"
+                );
+                checked_states += 1;
+            }
+            *k += 1;
             continue;
         }
         let k = per_topic.entry(topic.clone()).or_default();
@@ -166,9 +249,11 @@ fn run_mcap_matches_timeseries() {
         }
         *k += 1;
     }
-    for t in [STRUCTURE, LOADS, GUST, CONTROL] {
+    for t in [STRUCTURE, LOADS, GUST, CONTROL, AERO_STATES] {
         assert_eq!(per_topic[t], n, "{t}");
     }
+    assert_eq!((per_topic[WING], per_topic[TF]), (n_frames, n_frames));
+    assert_eq!(checked_states, n * lag_columns.len());
     assert_eq!(
         checked,
         n * (header.len() - 1),
@@ -215,4 +300,45 @@ fn interrupted_run_leaves_finished_mcap() {
         .collect();
     assert!(leftovers.is_empty());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Above the flutter speed the log carries one `flutter warning` event (WARNING, at t = 0),
+/// and the run's instability warning is not repeated as a plain warning.
+#[test]
+fn unstable_flight_logs_a_flutter_warning() {
+    let text = std::fs::read_to_string("scenarios/bact_section_gust.toml")
+        .unwrap()
+        .replace("airspeed = 98.6 ", "airspeed = 260.0")
+        .replace("duration = 1.5 ", "duration = 0.2");
+    let s = scenario::parse(&text, std::path::Path::new("scenarios/fast.toml")).unwrap();
+    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    assert!(
+        result.max_real_eigenvalue > 0.0,
+        "260 m/s is beyond this section's flutter speed"
+    );
+    let events = doublet::log::channels::events(&s, &result);
+    let flutter: Vec<_> = events
+        .iter()
+        .filter(|e| e.message.starts_with("flutter warning"))
+        .collect();
+    assert_eq!(flutter.len(), 1);
+    assert_eq!((flutter[0].level, flutter[0].time), (3, 0));
+    assert!(!events.iter().any(|e| {
+        e.message
+            .starts_with("warning: the aeroelastic model is unstable")
+    }));
+    let stable = doublet::log::channels::events(
+        &scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap(),
+        &simulate(
+            &scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap(),
+            false,
+            &AtomicBool::new(false),
+        )
+        .unwrap(),
+    );
+    assert!(
+        !stable
+            .iter()
+            .any(|e| e.message.starts_with("flutter warning"))
+    );
 }

@@ -1,5 +1,5 @@
 //! `tests/python/verify_mcap.py` (the official `mcap` Python package: CRCs, topics, schemas,
-//! counts, log times, values against timeseries.csv) on a `doublet run` of the bundled
+//! counts, log times, values against timeseries.csv and states.csv, the 3-D wing) on a `doublet run` of the bundled
 //! scenario. Runs only when `DOUBLET_PYTHON` names a python with `mcap` installed (`.ci/run`
 //! sets it); otherwise it says clearly that it was skipped.
 
@@ -30,6 +30,7 @@ fn python_mcap_reader_accepts_run_mcap() {
         .arg("tests/python/verify_mcap.py")
         .arg(dir.join("run.mcap"))
         .arg(dir.join("timeseries.csv"))
+        .arg(dir.join("states.csv"))
         .output()
         .unwrap_or_else(|e| {
             panic!(

@@ -92,11 +92,14 @@ pub struct GafLayout {
     pub n_mode_rows: usize,
 }
 
-/// Q at one reduced frequency, indexed `[row][column]`.
+/// Q at one reduced frequency, indexed `[row][column]`, and the pressures it sums.
 #[derive(Debug, Clone)]
 pub struct GafSample {
     pub k: f64,
     pub q: Vec<Vec<Complex64>>,
+    /// Δp/q of every element (images included) for every column, `[column][element]`:
+    /// `q[i][j] = Σ_e rows[i].weights[e] pressure[j][e]`.
+    pub pressure: Vec<Vec<Complex64>>,
 }
 
 /// Q sampled over reduced frequencies (in the order asked for).
@@ -290,8 +293,13 @@ pub fn sweep(model: &AeroModel, ks: &[f64], progress: bool) -> GafTable {
     let one = |&k: &f64| {
         let result = model.solve(k);
         let q = layout.evaluate(&result);
+        let pressure = layout
+            .columns
+            .iter()
+            .map(|c| result.pressure[c.mode].clone())
+            .collect();
         bar.inc(1);
-        GafSample { k, q }
+        GafSample { k, q, pressure }
     };
     let unknowns = match model.reduction {
         Reduction::Full => model.mesh.elements.len(),

@@ -75,6 +75,23 @@ impl Mode {
         }
     }
 
+    /// Displacement h (over b) at a point of element `e`, for drawing the deformed wing: the
+    /// exact shape for heave, pitch and control modes; for a tabulated shape the element's
+    /// linear field through its upwash point, h_u + ∂h/∂x (x - x_u). `None` for a gust.
+    pub fn displacement_at(
+        &self,
+        mesh: &Mesh,
+        controls: &[ControlSurface],
+        e: usize,
+        point: [f64; 2],
+    ) -> Option<f64> {
+        let (h, slope) = self.shape(mesh, controls, e, point, true)?;
+        Some(match self.kind {
+            ModeKind::Tabulated { .. } => h + slope * (point[0] - mesh.elements[e].upwash_point[0]),
+            _ => h,
+        })
+    }
+
     /// Upwash w_i at every element's upwash point, images included (Eq. 16).
     pub fn upwash(&self, mesh: &Mesh, controls: &[ControlSurface], k: f64) -> Vec<Complex64> {
         (0..mesh.elements.len())

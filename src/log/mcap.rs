@@ -4,15 +4,16 @@
 //! - zstd chunks with message and chunk indexes, a summary and statistics (seekable);
 //! - JSON messages (`jsonschema` schemas), one topic per subsystem, one message per topic per
 //!   output time step, `log_time = publish_time` = simulation time in ns:
-//!   [`STRUCTURE`] (coordinates, rates, accelerations, point deflections, load factors),
-//!   [`LOADS`] (lift, moments, root shear, hinge moments), [`GUST`] (gust inputs, turbulence
-//!   noise), [`CONTROL`] (commands, surface deflections, rates, accelerations). Each message is
-//!   a flat object of numbers named as in timeseries.csv with `.` replaced by `_`;
-//! - `foxglove.Log` messages on [`EVENTS`]: the gust onset and the peak root bending moment;
+//!   the topics of [`super::channels`] (`/structure`, `/loads`, `/gust`, `/control`,
+//!   `/aero_states`). Each message is a flat object of numbers named as in timeseries.csv
+//!   (states.csv for the lag states) with `.` replaced by `_`;
+//! - the deformed wing ([`super::wing`]) as `foxglove.SceneUpdate` on [`WING`] (one
+//!   `TriangleListPrimitive`, per-vertex pressure colours) with `foxglove.FrameTransform`
+//!   world -> wing on [`TF`], at the decimated wing frame rate (`[log] wing_frame_rate`);
+//! - `foxglove.Log` messages on `/events`: the gust onset, the peak root bending moment, a
+//!   flutter warning, the run's warnings;
 //! - Metadata `flight_condition` and `run_settings`; the scenario file and model.json as
 //!   attachments.
-//!
-//! The lag (aerodynamic) states are not logged: the run keeps no state history.
 //!
 //! The file is written to a temporary sibling, finished (its result checked) and renamed.
 
@@ -26,107 +27,191 @@ use ::mcap::{Attachment, Compression, WriteOptions, Writer};
 use anyhow::Context;
 use serde_json::{Map, Value, json};
 
+use super::channels::{EVENTS, Event, Field, events, nanos, topic_fields};
+use super::wing::{WingFrame, WingFrames};
 use crate::run::RunResult;
 use crate::scenario::Scenario;
-use crate::sim::gust::Gust;
 
-pub const STRUCTURE: &str = "/structure";
-pub const LOADS: &str = "/loads";
-pub const GUST: &str = "/gust";
-pub const CONTROL: &str = "/control";
-pub const EVENTS: &str = "/events";
-/// The data topics, in the order they are written at each time step.
-pub const DATA_TOPICS: [&str; 4] = [STRUCTURE, LOADS, GUST, CONTROL];
+/// The 3-D wing: `foxglove.SceneUpdate` on [`WING`], `foxglove.FrameTransform` on [`TF`].
+pub const WING: &str = "/wing";
+pub const TF: &str = "/tf";
+/// The frame of the wing's vertices ([`super::wing`]) and its parent.
+pub const WING_FRAME: &str = "wing";
+pub const WORLD_FRAME: &str = "world";
 
-/// A signal of the run: an input or an output column.
-#[derive(Clone, Copy, Debug)]
-enum Source {
-    Input(usize),
-    Output(usize),
+fn time_schema(description: &str) -> Value {
+    json!({
+        "type": "object", "title": "time",
+        "properties": {
+            "sec": {"type": "integer", "minimum": 0},
+            "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999}
+        },
+        "description": description
+    })
 }
 
-/// One field of a topic's messages.
-#[derive(Clone, Debug)]
-pub struct Field {
-    /// The JSON field name (the signal name, `.` -> `_`).
-    pub field: String,
-    /// The signal name of model.json / timeseries.csv.
-    pub signal: String,
-    pub unit: String,
-    source: Source,
+fn xyz_schema(title: &str) -> Value {
+    json!({"title": title, "type": "object",
+           "properties": {"x": {"type": "number"}, "y": {"type": "number"}, "z": {"type": "number"}},
+           "required": ["x", "y", "z"]})
 }
 
-/// The message field name of a signal: `.` replaced by `_`.
-pub fn field_name(signal: &str) -> String {
-    signal.replace('.', "_")
+fn quaternion_schema() -> Value {
+    json!({"title": "foxglove.Quaternion", "type": "object",
+           "properties": {"x": {"type": "number"}, "y": {"type": "number"},
+                          "z": {"type": "number"}, "w": {"type": "number"}},
+           "required": ["x", "y", "z", "w"]})
 }
 
-fn is_load(name: &str) -> bool {
-    matches!(
-        name,
-        "lift" | "pitching_moment" | "root_bending_moment" | "root_shear"
-    ) || name.starts_with("hinge_moment")
+fn color_schema() -> Value {
+    json!({"title": "foxglove.Color", "type": "object",
+           "properties": {"r": {"type": "number"}, "g": {"type": "number"},
+                          "b": {"type": "number"}, "a": {"type": "number"}},
+           "required": ["r", "g", "b", "a"]})
 }
 
-/// The topic of every input and output of the run's model, in topic order.
-pub fn topic_fields(result: &RunResult) -> Vec<(&'static str, Vec<Field>)> {
-    let m = &result.model;
-    // The actuated surfaces, from the command inputs `command.<surface>`.
-    let surfaces: Vec<String> = m
-        .inputs
+/// Foxglove's `foxglove.FrameTransform` (field names and types as published in
+/// foxglove-sdk `schemas/jsonschema`; the optional uuid and lineage are not written).
+fn frame_transform_schema() -> Value {
+    json!({
+        "title": "foxglove.FrameTransform",
+        "description": "A transform between two reference frames in 3D space",
+        "type": "object",
+        "properties": {
+            "timestamp": time_schema("Timestamp of transform"),
+            "parent_frame_id": {"type": "string", "description": "Name of the parent frame"},
+            "child_frame_id": {"type": "string", "description": "Name of the child frame"},
+            "translation": xyz_schema("foxglove.Vector3"),
+            "rotation": quaternion_schema()
+        },
+        "required": ["timestamp", "parent_frame_id", "child_frame_id", "translation", "rotation"]
+    })
+}
+
+/// Foxglove's `foxglove.SceneUpdate` with its `foxglove.SceneEntity` (every required field)
+/// and `foxglove.TriangleListPrimitive` in full; the primitive kinds doublet leaves empty
+/// are declared as arrays only.
+fn scene_update_schema() -> Value {
+    let pose = json!({"title": "foxglove.Pose", "type": "object",
+        "properties": {"position": xyz_schema("foxglove.Vector3"), "orientation": quaternion_schema()},
+        "required": ["position", "orientation"]});
+    let triangles = json!({
+        "title": "foxglove.TriangleListPrimitive",
+        "description": "A primitive representing a set of triangles or a surface tiled by triangles",
+        "type": "object",
+        "properties": {
+            "pose": pose,
+            "points": {"type": "array", "items": xyz_schema("foxglove.Point3")},
+            "color": color_schema(),
+            "colors": {"type": "array", "items": color_schema()},
+            "indices": {"type": "array", "items": {"type": "integer", "minimum": 0}}
+        },
+        "required": ["pose", "points", "color", "colors", "indices"]
+    });
+    let other = json!({"type": "array", "items": {"type": "object"}});
+    json!({
+        "title": "foxglove.SceneUpdate",
+        "description": "An update to the entities displayed in a 3D scene",
+        "type": "object",
+        "properties": {
+            "deletions": {"type": "array", "items": {
+                "title": "foxglove.SceneEntityDeletion", "type": "object",
+                "properties": {
+                    "timestamp": time_schema("Timestamp of the deletion"),
+                    "type": {"title": "foxglove.SceneEntityDeletionType",
+                             "oneOf": [{"title": "MATCHING_ID", "const": 0}, {"title": "ALL", "const": 1}]},
+                    "id": {"type": "string"}
+                },
+                "required": ["timestamp", "type", "id"]}},
+            "entities": {"type": "array", "items": {
+                "title": "foxglove.SceneEntity", "type": "object",
+                "properties": {
+                    "timestamp": time_schema("Timestamp of the entity"),
+                    "frame_id": {"type": "string"},
+                    "id": {"type": "string"},
+                    "lifetime": {"type": "object", "title": "duration",
+                                 "properties": {"sec": {"type": "integer"},
+                                                "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999}}},
+                    "frame_locked": {"type": "boolean"},
+                    "metadata": {"type": "array", "items": {
+                        "title": "foxglove.KeyValuePair", "type": "object",
+                        "properties": {"key": {"type": "string"}, "value": {"type": "string"}},
+                        "required": ["key", "value"]}},
+                    "arrows": other, "cubes": other, "spheres": other, "cylinders": other,
+                    "lines": other,
+                    "triangles": {"type": "array", "items": triangles},
+                    "texts": other, "models": other
+                },
+                "required": ["timestamp", "frame_id", "id", "lifetime", "frame_locked", "metadata",
+                             "arrows", "cubes", "spheres", "cylinders", "lines", "triangles",
+                             "texts", "models"]}}
+        },
+        "required": ["deletions", "entities"]
+    })
+}
+
+fn time_value(ns: u64) -> Value {
+    json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000})
+}
+
+/// Rounded for a compact log: micrometres, colour channels to 1/10000.
+fn round_to(v: f64, unit: f64) -> f64 {
+    (v / unit).round() * unit
+}
+
+/// The `/wing` message of one frame.
+fn scene_update(wing: &WingFrames, frame: &WingFrame) -> Value {
+    let ns = nanos(frame.time);
+    let points: Vec<Value> = frame
+        .positions
         .iter()
-        .filter_map(|s| s.name.strip_prefix("command.").map(|x| format!("{x}.")))
+        .map(|p| {
+            json!({"x": round_to(p[0] as f64, 1e-6), "y": round_to(p[1] as f64, 1e-6),
+                   "z": round_to(p[2] as f64, 1e-6)})
+        })
         .collect();
-    let mut topics: Vec<(&'static str, Vec<Field>)> =
-        DATA_TOPICS.iter().map(|t| (*t, Vec::new())).collect();
-    let classify = |name: &str| -> usize {
-        if name.starts_with("gust.") || name.starts_with("turbulence.") {
-            2
-        } else if name.starts_with("command.") || surfaces.iter().any(|s| name.starts_with(s)) {
-            3
-        } else if is_load(name) {
-            1
-        } else {
-            0
-        }
-    };
-    let signals = m
-        .inputs
+    let channel = |c: u8| round_to(c as f64 / 255.0, 1e-4);
+    let colors: Vec<Value> = frame
+        .colours
         .iter()
-        .enumerate()
-        .map(|(i, s)| (s, Source::Input(i)))
-        .chain(
-            m.outputs
-                .iter()
-                .enumerate()
-                .map(|(i, s)| (s, Source::Output(i))),
-        );
-    for (s, source) in signals {
-        let fields = &mut topics[classify(&s.name)].1;
-        // The same signal may be both an input and an output (turbulence: gust.w): log it once.
-        if fields.iter().any(|f: &Field| f.signal == s.name) {
-            continue;
-        }
-        let mut field = field_name(&s.name);
-        let mut n = 2;
-        while fields.iter().any(|f| f.field == field) {
-            field = format!("{}_{n}", field_name(&s.name));
-            n += 1;
-        }
-        fields.push(Field {
-            field,
-            signal: s.name.clone(),
-            unit: s.unit.clone(),
-            source,
-        });
-    }
-    topics.retain(|(_, f)| !f.is_empty());
-    topics
+        .map(|c| json!({"r": channel(c[0]), "g": channel(c[1]), "b": channel(c[2]), "a": channel(c[3])}))
+        .collect();
+    let indices: Vec<u32> = wing.triangles.iter().flatten().copied().collect();
+    json!({
+        "deletions": [],
+        "entities": [{
+            "timestamp": time_value(ns),
+            "frame_id": WING_FRAME,
+            "id": "wing",
+            "lifetime": {"sec": 0, "nsec": 0},
+            "frame_locked": true,
+            "metadata": [
+                {"key": "pressure_scale_pa", "value": wing.pressure_scale.to_string()},
+                {"key": "colours", "value": "pressure difference over pressure_scale_pa: blue -1, white 0, red +1 (lift)"},
+            ],
+            "arrows": [], "cubes": [], "spheres": [], "cylinders": [], "lines": [],
+            "triangles": [{
+                "pose": {"position": {"x": 0.0, "y": 0.0, "z": 0.0},
+                         "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+                "points": points,
+                "color": {"r": 0.8, "g": 0.8, "b": 0.8, "a": 1.0},
+                "colors": colors,
+                "indices": indices,
+            }],
+            "texts": [], "models": []
+        }]
+    })
 }
 
-/// Simulation time (s) to nanoseconds.
-pub fn nanos(t: f64) -> u64 {
-    (t.max(0.0) * 1e9).round() as u64
+/// The `/tf` message: the wing frame is the world frame (x aft, y right, z up).
+fn frame_transform(ns: u64) -> Value {
+    json!({
+        "timestamp": time_value(ns),
+        "parent_frame_id": WORLD_FRAME,
+        "child_frame_id": WING_FRAME,
+        "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
+        "rotation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+    })
 }
 
 fn topic_schema(topic: &str, fields: &[Field]) -> Value {
@@ -178,74 +263,17 @@ fn foxglove_log_schema() -> Value {
     })
 }
 
-/// An `/events` entry: time (ns), level (2 INFO, 3 WARNING) and text.
-struct Event {
-    time: u64,
-    level: u8,
-    message: String,
-}
-
-fn events(scenario: &Scenario, result: &RunResult) -> Vec<Event> {
-    let mut out = Vec::new();
-    let end = result.times.last().copied().unwrap_or(0.0);
-    if let Some(setup) = &scenario.run {
-        let onset = match &setup.gust {
-            Some(Gust::OneMinusCosine(_)) => Some((setup.gust_start_time, "1-cos gust")),
-            Some(Gust::SharpEdged(_)) => Some((setup.gust_start_time, "sharp-edged gust")),
-            Some(Gust::Dryden { .. }) => Some((0.0, "Dryden turbulence")),
-            Some(Gust::VonKarman { .. }) => Some((0.0, "von Karman turbulence")),
-            None => None,
-        };
-        if let Some((t, kind)) = onset.filter(|(t, _)| *t <= end) {
-            out.push(Event {
-                time: nanos(t),
-                level: 2,
-                message: format!("gust onset: {kind} reaches the wing at t = {t} s"),
-            });
-        }
-    }
-    let m = &result.model;
-    let peak_of = m
-        .output_index("root_bending_moment")
-        .map(|i| (i, "root_bending_moment"))
-        .or_else(|| m.output_index("lift").map(|i| (i, "lift")));
-    if let Some((i, name)) = peak_of {
-        let (v, t) = result
-            .times
-            .iter()
-            .zip(&result.outputs)
-            .map(|(t, y)| (y[i], *t))
-            .fold(
-                (0.0f64, 0.0),
-                |a, b| if b.0.abs() > a.0.abs() { b } else { a },
-            );
-        out.push(Event {
-            time: nanos(t),
-            level: 2,
-            message: format!("peak {name} = {v:.6e} {} at t = {t} s", m.outputs[i].unit),
-        });
-    }
-    for w in &result.warnings {
-        out.push(Event {
-            time: 0,
-            level: 3,
-            message: format!("warning: {w}"),
-        });
-    }
-    out.sort_by_key(|e| e.time);
-    out
-}
-
 /// Writes `run.mcap` of a run to `path` (temporary sibling, then rename). `model_json` is the
 /// text of model.json, attached as is.
 pub fn write_mcap(
     path: &Path,
     scenario: &Scenario,
     result: &RunResult,
+    wing: Option<&WingFrames>,
     model_json: &str,
 ) -> anyhow::Result<()> {
     crate::files::write_atomic_with(path, |file| {
-        let file = write_to(BufWriter::new(file), scenario, result, model_json)?;
+        let file = write_to(BufWriter::new(file), scenario, result, wing, model_json)?;
         Ok(file.into_inner().map_err(|e| e.into_error())?)
     })
 }
@@ -255,6 +283,7 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
     w: W,
     scenario: &Scenario,
     result: &RunResult,
+    wing: Option<&WingFrames>,
     model_json: &str,
 ) -> anyhow::Result<W> {
     let options = WriteOptions::new()
@@ -288,6 +317,20 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
     let log_schema = serde_json::to_vec(&foxglove_log_schema())?;
     let log_schema_id = writer.add_schema("foxglove.Log", "jsonschema", &log_schema)?;
     let events_channel = writer.add_channel(log_schema_id, EVENTS, "json", &BTreeMap::new())?;
+    let wing_channels = match wing {
+        Some(_) => {
+            let scene = serde_json::to_vec(&scene_update_schema())?;
+            let scene_id = writer.add_schema("foxglove.SceneUpdate", "jsonschema", &scene)?;
+            let tf = serde_json::to_vec(&frame_transform_schema())?;
+            let tf_id = writer.add_schema("foxglove.FrameTransform", "jsonschema", &tf)?;
+            Some((
+                writer.add_channel(scene_id, WING, "json", &BTreeMap::new())?,
+                writer.add_channel(tf_id, TF, "json", &BTreeMap::new())?,
+            ))
+        }
+        None => None,
+    };
+    let mut next_frame = 0;
 
     let events = events(scenario, result);
     let mut next_event = 0;
@@ -322,11 +365,7 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         for ((_, fields), channel) in topics.iter().zip(&channels) {
             let mut obj = Map::new();
             for f in fields {
-                let v = match f.source {
-                    Source::Input(i) => result.inputs.get(k).map(|u| u[i]),
-                    Source::Output(i) => result.outputs.get(k).map(|y| y[i]),
-                };
-                obj.insert(f.field.clone(), json!(v.unwrap_or(f64::NAN)));
+                obj.insert(f.field.clone(), json!(f.value(result, k)));
             }
             writer.write_to_known_channel(
                 &MessageHeader {
@@ -337,6 +376,23 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
                 },
                 &serde_json::to_vec(&Value::Object(obj))?,
             )?;
+        }
+        if let (Some(w), Some((scene, tf))) = (wing, wing_channels) {
+            if let Some(frame) = w.frames.get(next_frame).filter(|f| f.step == k) {
+                for (channel, msg) in [(tf, frame_transform(time)), (scene, scene_update(w, frame))]
+                {
+                    writer.write_to_known_channel(
+                        &MessageHeader {
+                            channel_id: channel,
+                            sequence: next_frame as u32,
+                            log_time: time,
+                            publish_time: time,
+                        },
+                        &serde_json::to_vec(&msg)?,
+                    )?;
+                }
+                next_frame += 1;
+            }
         }
     }
     for e in &events[next_event..] {

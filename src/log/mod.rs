@@ -1,4 +1,10 @@
-//! Run logs for viewers: [`mcap`] writes `run.mcap` (Foxglove / Lichtblick) beside the other
-//! files of `doublet run`.
+//! Run logs for viewers: [`channels`] says what a log holds (topics, fields, events);
+//! [`mcap`] writes `run.mcap` (Foxglove / Lichtblick) beside the other files of `doublet run`;
+//! [`rerun`] (cargo feature `rerun`, on by default) records `run.rrd` for the Rerun viewer;
+//! [`wing`] gives the deformed, pressure-coloured wing both 3-D views draw.
 
+pub mod channels;
 pub mod mcap;
+#[cfg(feature = "rerun")]
+pub mod rerun;
+pub mod wing;

@@ -26,6 +26,7 @@
 pub mod accuracy;
 pub mod error;
 pub mod lags;
+pub mod pressure;
 pub mod problem;
 pub mod report;
 pub mod settings;
@@ -110,6 +111,8 @@ pub struct Fit {
     pub gust_error: Option<ErrorSummary>,
     pub optimizations: Vec<LagOptimization>,
     pub warnings: Vec<String>,
+    /// Every element's Δp/q with the same lags, when asked for ([`pressure`]).
+    pub pressure: Option<pressure::PressureFit>,
 }
 
 impl Fit {
@@ -379,6 +382,7 @@ pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
         gust_error: None,
         optimizations,
         warnings: Vec::new(),
+        pressure: None,
     };
     measure(&mut fit, &scales);
     Ok(fit)

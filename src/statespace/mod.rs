@@ -363,6 +363,9 @@ pub fn assemble(
         // L = q b² Q_lift (and the half wing's lift, `root_shear`); the moments are q b³ Q.
         let (scale, unit) = if name == "lift" || name == crate::aero::gaf::ROOT_SHEAR {
             (1.0 / b, "N")
+        } else if name.starts_with("pressure.") {
+            // Δp = q Δp̂ (the rows of [`crate::rfa::pressure`]).
+            (1.0 / b.powi(3), "Pa")
         } else {
             (1.0, "N m")
         };

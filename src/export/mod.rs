@@ -1,0 +1,390 @@
+//! `doublet export`: the continuous state space x' = A x + B u, y = C x + D u of a scenario
+//! with a `[structure]` table ([`crate::run::build_model`]: GAF sweep, Roger fit, assembly; no
+//! time simulation) in a file for control-law design scripts:
+//!
+//! - `model.json` (`--format json`): exactly the `model.json` of `doublet run`
+//!   ([`crate::run::model_value`]), plus a `reduction` object when reduced;
+//! - `model.npz` (`--format npz`, [`npz`]): arrays `A`, `B`, `C`, `D` (float64, C order),
+//!   `states`, `inputs`, `outputs`, `state_units`, `input_units`, `output_units` (numpy
+//!   unicode arrays), `lags`, `gust_lags` (empty without gust lags), scalars `airspeed`,
+//!   `density`, `altitude`, `dynamic_pressure`, `mach`, `semichord`, `time_step`, and the
+//!   `reduction_*` variables when reduced;
+//! - `model.mat` (`--format mat`, [`mat`]): the same variables in a MATLAB level-5 MAT-file
+//!   (name lists as n x 1 cell arrays of char).
+//!
+//! `--reduce balanced --order N` or `--reduce modal --band RAD_PER_S` exports a reduced model
+//! instead ([`reduce`]); the method, the kept and original orders, the band it preserves, the
+//! a-priori error bound and the measured max σ(G(iω) - G_r(iω)) are in the file and printed.
+//! Files go to `--out DIR` (default `logs/<scenario name>`), each written atomically.
+
+pub mod mat;
+pub mod npz;
+pub mod reduce;
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::bail;
+use nalgebra::DMatrix;
+use serde_json::Value;
+
+use crate::files::write_atomic;
+use crate::rfa::Fit;
+use crate::scenario::{self, Scenario};
+use crate::statespace::{Signal, StateSpace};
+
+pub use reduce::{Method, Reduction};
+
+/// The file form of the export.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Json,
+    Npz,
+    Mat,
+}
+
+impl Format {
+    /// Parses `--format`.
+    pub fn parse(s: &str) -> Result<Format, String> {
+        match s {
+            "json" => Ok(Format::Json),
+            "npz" => Ok(Format::Npz),
+            "mat" => Ok(Format::Mat),
+            other => Err(format!(
+                "`--format`: unknown format `{other}`; allowed: json, npz, mat"
+            )),
+        }
+    }
+
+    /// The file name written for this format.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            Format::Json => "model.json",
+            Format::Npz => "model.npz",
+            Format::Mat => "model.mat",
+        }
+    }
+}
+
+/// Parses `--reduce`, `--order` and `--band` (the order's upper limit, the model's number of
+/// states, is checked by [`reduce::reduce`]).
+pub fn parse_reduction(
+    reduce: Option<&str>,
+    order: Option<i64>,
+    band: Option<f64>,
+) -> Result<Option<Method>, String> {
+    match reduce {
+        None => {
+            if order.is_some() || band.is_some() {
+                return Err(format!(
+                    "`--{}` needs `--reduce`; allowed: `--reduce balanced --order N` or \
+                     `--reduce modal --band RAD_PER_S`",
+                    if order.is_some() { "order" } else { "band" }
+                ));
+            }
+            Ok(None)
+        }
+        Some("balanced") => {
+            if band.is_some() {
+                return Err(
+                    "`--band` is for `--reduce modal`; `--reduce balanced` takes \
+                            `--order N`"
+                        .into(),
+                );
+            }
+            let Some(order) = order else {
+                return Err(
+                    "`--reduce balanced` needs `--order N` (the number of states to \
+                            keep, 1..=the model's states)"
+                        .into(),
+                );
+            };
+            if order < 1 {
+                return Err(format!(
+                    "`--order` must be at least 1 (the number of states to keep), got {order}"
+                ));
+            }
+            Ok(Some(Method::Balanced {
+                order: order as usize,
+            }))
+        }
+        Some("modal") => {
+            if order.is_some() {
+                return Err(
+                    "`--order` is for `--reduce balanced`; `--reduce modal` takes \
+                            `--band RAD_PER_S`"
+                        .into(),
+                );
+            }
+            let Some(band) = band else {
+                return Err(
+                    "`--reduce modal` needs `--band RAD_PER_S` (keep the eigenmodes \
+                            with |λ| <= band)"
+                        .into(),
+                );
+            };
+            if !(band.is_finite() && band > 0.0) {
+                return Err(format!(
+                    "`--band` must be a positive, finite frequency in rad/s, got {band}"
+                ));
+            }
+            Ok(Some(Method::Modal { band }))
+        }
+        Some(other) => Err(format!(
+            "`--reduce`: unknown method `{other}`; allowed: balanced (with --order N), modal \
+             (with --band RAD_PER_S)"
+        )),
+    }
+}
+
+/// One variable of the npz and mat forms.
+#[derive(Debug, Clone)]
+pub enum Data {
+    Matrix(DMatrix<f64>),
+    Vector(Vec<f64>),
+    Scalar(f64),
+    Int(i64),
+    Strings(Vec<String>),
+    Text(String),
+}
+
+#[derive(Debug, Clone)]
+pub struct Variable {
+    pub name: String,
+    pub data: Data,
+}
+
+fn var(name: &str, data: Data) -> Variable {
+    Variable {
+        name: name.into(),
+        data,
+    }
+}
+
+/// An exported model: the (possibly reduced) state space and its reduction.
+pub struct Export {
+    pub model: StateSpace,
+    pub fit: Fit,
+    pub reduction: Option<Reduction>,
+}
+
+impl Export {
+    /// Builds the model of `scenario` (GAF sweep, fit, state space) and reduces it if asked.
+    pub fn build(
+        scenario: &Scenario,
+        method: Option<Method>,
+        progress: bool,
+    ) -> anyhow::Result<Export> {
+        if scenario.run.is_none() {
+            bail!(
+                "{}: `structure`: missing: `doublet export` needs a [structure] table (with \
+                 [flight] and [simulation]) to build the state space",
+                scenario.file.display()
+            );
+        }
+        let (model, fit) = crate::run::build_model(scenario, progress)?;
+        Export::from_model(scenario, model, fit, method)
+    }
+
+    /// [`Export::build`] from an already built model.
+    pub fn from_model(
+        scenario: &Scenario,
+        model: StateSpace,
+        fit: Fit,
+        method: Option<Method>,
+    ) -> anyhow::Result<Export> {
+        let reduction = match method {
+            Some(m) => Some(
+                reduce::reduce(&model, m)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.file.display()))?,
+            ),
+            None => None,
+        };
+        let model = match &reduction {
+            Some(r) => r.model.clone(),
+            None => model,
+        };
+        Ok(Export {
+            model,
+            fit,
+            reduction,
+        })
+    }
+
+    /// The model.json object: `doublet run`'s, plus `reduction` when reduced.
+    pub fn json(&self, scenario: &Scenario) -> Value {
+        let mut v = crate::run::model_value(scenario, &self.model, &self.fit);
+        if let (Some(r), Some(map)) = (&self.reduction, v.as_object_mut()) {
+            map.insert("reduction".into(), r.to_json());
+        }
+        v
+    }
+
+    /// The variables of the npz and mat forms (module documentation).
+    pub fn variables(&self, scenario: &Scenario) -> Vec<Variable> {
+        let m = &self.model;
+        let names = |s: &[Signal]| Data::Strings(s.iter().map(|s| s.name.clone()).collect());
+        let units = |s: &[Signal]| Data::Strings(s.iter().map(|s| s.unit.clone()).collect());
+        let mut v = vec![
+            var("A", Data::Matrix(m.a.clone())),
+            var("B", Data::Matrix(m.b.clone())),
+            var("C", Data::Matrix(m.c.clone())),
+            var("D", Data::Matrix(m.d.clone())),
+            var("states", names(&m.states)),
+            var("inputs", names(&m.inputs)),
+            var("outputs", names(&m.outputs)),
+            var("state_units", units(&m.states)),
+            var("input_units", units(&m.inputs)),
+            var("output_units", units(&m.outputs)),
+            var("lags", Data::Vector(self.fit.lags.clone())),
+            var(
+                "gust_lags",
+                Data::Vector(self.fit.gust_lags.clone().unwrap_or_default()),
+            ),
+        ];
+        if let Some(s) = &scenario.run {
+            v.extend([
+                var("airspeed", Data::Scalar(s.flight.airspeed)),
+                var("density", Data::Scalar(s.flight.density)),
+                var("altitude", Data::Scalar(s.flight.altitude)),
+                var(
+                    "dynamic_pressure",
+                    Data::Scalar(s.flight.dynamic_pressure()),
+                ),
+            ]);
+        }
+        v.push(var("mach", Data::Scalar(scenario.model.mach)));
+        v.push(var("semichord", Data::Scalar(scenario.semichord)));
+        if let Some(s) = &scenario.run {
+            v.push(var("time_step", Data::Scalar(s.time_step)));
+        }
+        if let Some(r) = &self.reduction {
+            v.extend([
+                var("reduction_method", Data::Text(r.method_name().into())),
+                var(
+                    "reduction_original_order",
+                    Data::Int(r.original_order as i64),
+                ),
+                var("reduction_order", Data::Int(r.order as i64)),
+                var("reduction_band", Data::Vector(r.band.to_vec())),
+                var("reduction_band_rule", Data::Text(r.band_rule.clone())),
+                var("reduction_error_bound", Data::Scalar(r.error_bound)),
+                var(
+                    "reduction_error_bound_formula",
+                    Data::Text(r.error_bound_formula.into()),
+                ),
+                var(
+                    "reduction_measured_error",
+                    Data::Scalar(r.measured.max_error),
+                ),
+                var("reduction_measured_at", Data::Scalar(r.measured.at)),
+                var(
+                    "reduction_measured_dc_error",
+                    Data::Scalar(r.measured.dc_error),
+                ),
+            ]);
+            if let Some(h) = &r.hankel_singular_values {
+                v.push(var(
+                    "reduction_hankel_singular_values",
+                    Data::Vector(h.clone()),
+                ));
+            }
+        }
+        v
+    }
+
+    /// The bytes of one file form.
+    pub fn bytes(&self, scenario: &Scenario, format: Format) -> anyhow::Result<Vec<u8>> {
+        Ok(match format {
+            // The same serialisation as `doublet run`'s model.json.
+            Format::Json => serde_json::to_string_pretty(&self.json(scenario))?.into_bytes(),
+            Format::Npz => npz::npz_bytes(&self.variables(scenario))?,
+            Format::Mat => mat::mat_bytes(&self.variables(scenario))?,
+        })
+    }
+
+    /// Writes `dir/model.<ext>` atomically and returns its path.
+    pub fn write(
+        &self,
+        dir: &Path,
+        scenario: &Scenario,
+        format: Format,
+    ) -> anyhow::Result<PathBuf> {
+        let path = dir.join(format.file_name());
+        write_atomic(&path, &self.bytes(scenario, format)?)?;
+        Ok(path)
+    }
+
+    /// The printed summary.
+    pub fn summary(&self, scenario: &Scenario, path: &Path) -> String {
+        let m = &self.model;
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{}: {} states, {} inputs, {} outputs",
+            scenario.name,
+            m.states.len(),
+            m.inputs.len(),
+            m.outputs.len()
+        );
+        if let Some(r) = &self.reduction {
+            let _ = writeln!(
+                s,
+                "reduction {}: {} of {} states, band [{:.4}, {:.4}] rad/s ({})",
+                r.method_name(),
+                r.order,
+                r.original_order,
+                r.band[0],
+                r.band[1],
+                r.band_rule
+            );
+            let _ = writeln!(
+                s,
+                "  error bound {:.6e} ({}); measured max σ(G - G_r) {:.6e} at {:.4} rad/s over \
+                 {} frequencies in [{:.3e}, {:.3e}] rad/s; DC error {:.6e}; max σ(G) {:.6e}",
+                r.error_bound,
+                r.error_bound_formula,
+                r.measured.max_error,
+                r.measured.at,
+                r.measured.points,
+                r.measured.range[0],
+                r.measured.range[1],
+                r.measured.dc_error,
+                r.measured.max_gain
+            );
+            if let Some([p, q]) = r.lyapunov_residuals {
+                let _ = writeln!(
+                    s,
+                    "  Lyapunov relative residuals: controllability {p:.2e}, observability {q:.2e}"
+                );
+            }
+        }
+        let _ = writeln!(s, "wrote {}", path.display());
+        s
+    }
+}
+
+/// The `doublet export` command.
+pub fn run(
+    file: &Path,
+    format: &str,
+    out: Option<PathBuf>,
+    reduce: Option<&str>,
+    order: Option<i64>,
+    band: Option<f64>,
+) -> anyhow::Result<()> {
+    // The options are checked before the (slower) model build.
+    let format = Format::parse(format).map_err(anyhow::Error::msg)?;
+    let method = parse_reduction(reduce, order, band).map_err(anyhow::Error::msg)?;
+    let scenario = scenario::load(file)?;
+    let export = Export::build(&scenario, method, true)?;
+    for w in &export.fit.warnings {
+        eprintln!("warning: {w}");
+    }
+    let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&scenario.name));
+    let path = export.write(&dir, &scenario, format)?;
+    // A closed stdout (e.g. piped into `head`) is not an error: the file is written.
+    let _ = std::io::stdout().write_all(export.summary(&scenario, &path).as_bytes());
+    Ok(())
+}

@@ -1,0 +1,191 @@
+//! model.npz: numpy's archive of arrays (`numpy.load(path)` reads it without `allow_pickle`).
+//!
+//! Each variable is one `.npy` member written by the `npyz` crate (already in the dependency
+//! tree through faer; NPY format version 1.0: magic `\x93NUMPY`, version, header length, a
+//! Python dict literal with `descr`, `fortran_order`, `shape`, padded to 64 bytes, then the
+//! data). Matrices are `<f8` in C order, scalars 0-d `<f8` (integers `<i8`), name lists
+//! `<U{longest}` unicode arrays (UTF-32 code points, no pickled objects).
+//!
+//! npyz's own `npz` feature pulls in an old `zip` 0.6 with all its compression back ends, so
+//! the zip container is written here instead: stored members (method 0, no compression, which
+//! is what `numpy.savez` writes), each a local file header, the data, then the central
+//! directory and its end record, following PKWARE's APPNOTE.TXT 6.3 (§ 4.3.7 local file
+//! header, § 4.3.12 central directory header, § 4.3.16 end of central directory record;
+//! CRC-32 of § 4.4.7 by `crc32fast`). No ZIP64: members and archive stay below 4 GiB.
+
+use anyhow::{Context, bail};
+use npyz::WriterBuilder;
+
+use super::{Data, Variable};
+
+/// The NPY bytes of one variable.
+pub fn npy_bytes(data: &Data) -> anyhow::Result<Vec<u8>> {
+    let mut buf = Vec::new();
+    match data {
+        Data::Matrix(m) => {
+            let shape = [m.nrows() as u64, m.ncols() as u64];
+            let mut w = npyz::WriteOptions::<f64>::new()
+                .default_dtype()
+                .shape(&shape)
+                .writer(&mut buf)
+                .begin_nd()?;
+            // C order: row by row (nalgebra stores columns, so index explicitly).
+            for i in 0..m.nrows() {
+                for j in 0..m.ncols() {
+                    w.push(&m[(i, j)])?;
+                }
+            }
+            w.finish()?;
+        }
+        Data::Vector(v) => {
+            let mut w = npyz::WriteOptions::<f64>::new()
+                .default_dtype()
+                .shape(&[v.len() as u64])
+                .writer(&mut buf)
+                .begin_nd()?;
+            w.extend(v.iter().copied())?;
+            w.finish()?;
+        }
+        Data::Scalar(x) => {
+            let mut w = npyz::WriteOptions::<f64>::new()
+                .default_dtype()
+                .shape(&[])
+                .writer(&mut buf)
+                .begin_nd()?;
+            w.push(x)?;
+            w.finish()?;
+        }
+        Data::Int(x) => {
+            let mut w = npyz::WriteOptions::<i64>::new()
+                .default_dtype()
+                .shape(&[])
+                .writer(&mut buf)
+                .begin_nd()?;
+            w.push(x)?;
+            w.finish()?;
+        }
+        Data::Strings(list) => {
+            let width = list.iter().map(|s| s.chars().count()).max().unwrap_or(0);
+            let mut w = npyz::WriteOptions::<str>::new()
+                .dtype(unicode_dtype(width)?)
+                .shape(&[list.len() as u64])
+                .writer(&mut buf)
+                .begin_nd()?;
+            for s in list {
+                w.push(s.as_str())?;
+            }
+            w.finish()?;
+        }
+        Data::Text(s) => {
+            let mut w = npyz::WriteOptions::<str>::new()
+                .dtype(unicode_dtype(s.chars().count())?)
+                .shape(&[])
+                .writer(&mut buf)
+                .begin_nd()?;
+            w.push(s.as_str())?;
+            w.finish()?;
+        }
+    }
+    Ok(buf)
+}
+
+/// `<U{n}` (numpy's smallest unicode width is 1, also for empty strings).
+fn unicode_dtype(chars: usize) -> anyhow::Result<npyz::DType> {
+    let ts: npyz::TypeStr = format!("<U{}", chars.max(1))
+        .parse()
+        .map_err(|e| anyhow::anyhow!("bad unicode dtype: {e}"))?;
+    Ok(npyz::DType::Plain(ts))
+}
+
+fn u16le(out: &mut Vec<u8>, v: u16) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+
+fn u32le(out: &mut Vec<u8>, v: u32) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+
+/// MS-DOS time and date of every member: 1980-01-01 00:00 (APPNOTE § 4.4.6), so the archive's
+/// bytes depend on the model only.
+const DOS_TIME: u16 = 0;
+const DOS_DATE: u16 = (1 << 5) | 1;
+
+/// The whole .npz archive of `vars` (member `<name>.npy` per variable).
+pub fn npz_bytes(vars: &[Variable]) -> anyhow::Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut central = Vec::new();
+    let count = u16::try_from(vars.len()).context("too many arrays for a zip without ZIP64")?;
+    for v in vars {
+        let data = npy_bytes(&v.data).with_context(|| format!("array `{}`", v.name))?;
+        let name = npyz::npz::file_name_from_array_name(&v.name);
+        let offset = u32::try_from(out.len()).context("npz larger than 4 GiB")?;
+        let size = u32::try_from(data.len()).context("array larger than 4 GiB")?;
+        let name_len = u16::try_from(name.len()).context("array name too long")?;
+        let crc = crc32fast::hash(&data);
+        // § 4.3.7 local file header.
+        u32le(&mut out, 0x0403_4b50);
+        u16le(&mut out, 20); // version needed to extract: 2.0
+        u16le(&mut out, 0); // general purpose flags
+        u16le(&mut out, 0); // compression method: stored
+        u16le(&mut out, DOS_TIME);
+        u16le(&mut out, DOS_DATE);
+        u32le(&mut out, crc);
+        u32le(&mut out, size); // compressed size
+        u32le(&mut out, size); // uncompressed size
+        u16le(&mut out, name_len);
+        u16le(&mut out, 0); // extra field length
+        out.extend_from_slice(name.as_bytes());
+        out.extend_from_slice(&data);
+        // § 4.3.12 central directory file header.
+        u32le(&mut central, 0x0201_4b50);
+        u16le(&mut central, 20); // version made by: 2.0, MS-DOS attributes
+        u16le(&mut central, 20); // version needed to extract
+        u16le(&mut central, 0);
+        u16le(&mut central, 0);
+        u16le(&mut central, DOS_TIME);
+        u16le(&mut central, DOS_DATE);
+        u32le(&mut central, crc);
+        u32le(&mut central, size);
+        u32le(&mut central, size);
+        u16le(&mut central, name_len);
+        u16le(&mut central, 0); // extra field length
+        u16le(&mut central, 0); // comment length
+        u16le(&mut central, 0); // disk number start
+        u16le(&mut central, 0); // internal attributes
+        u32le(&mut central, 0); // external attributes
+        u32le(&mut central, offset); // offset of the local header
+        central.extend_from_slice(name.as_bytes());
+    }
+    let cd_offset = u32::try_from(out.len()).context("npz larger than 4 GiB")?;
+    let cd_size = u32::try_from(central.len()).context("npz larger than 4 GiB")?;
+    out.extend_from_slice(&central);
+    // § 4.3.16 end of central directory record.
+    u32le(&mut out, 0x0605_4b50);
+    u16le(&mut out, 0); // number of this disk
+    u16le(&mut out, 0); // disk with the central directory
+    u16le(&mut out, count); // entries on this disk
+    u16le(&mut out, count); // entries in total
+    u32le(&mut out, cd_size);
+    u32le(&mut out, cd_offset);
+    u16le(&mut out, 0); // comment length
+    if out.len() > u32::MAX as usize {
+        bail!("npz larger than 4 GiB");
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn export_npy_header_is_version_1() {
+        let b = npy_bytes(&Data::Strings(vec!["heave".into(), "pitch_rate".into()])).unwrap();
+        assert_eq!(&b[..8], b"\x93NUMPY\x01\x00");
+        let hlen = u16::from_le_bytes([b[8], b[9]]) as usize;
+        assert_eq!((10 + hlen) % 64, 0);
+        let header = std::str::from_utf8(&b[10..10 + hlen]).unwrap();
+        assert!(header.contains("'descr': '<U10'"), "{header}");
+        assert_eq!(b.len(), 10 + hlen + 2 * 10 * 4);
+    }
+}

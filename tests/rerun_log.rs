@@ -1,0 +1,182 @@
+//! `run.rrd` (the Rerun recording, cargo feature `rerun`) of the bundled scenario: always,
+//! that the file is written whole (RRD magic, no temporary left, errors leave nothing); with
+//! `DOUBLET_PYTHON` (a python with rerun-sdk==0.36.3, as `.ci/run` sets it), `rerun rrd
+//! verify` from that rerun-sdk and `tests/python/verify_rrd.py` (every scalar series against
+//! timeseries.csv / states.csv, the events, the wing mesh). Without it the second test says
+//! clearly that it was skipped.
+#![cfg(feature = "rerun")]
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+
+use doublet::log::rerun::{RerunTarget, record};
+use doublet::log::wing::{self, WingFrames};
+use doublet::run::{RunResult, simulate, write_files};
+use doublet::scenario::{self, Scenario};
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("doublet_rerun_{tag}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The bundled scenario's run and its wing frames (it logs the wing by default).
+fn bundled() -> (Scenario, RunResult, WingFrames) {
+    let s = scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap();
+    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let frames = wing::frames(&s, &result)
+        .unwrap()
+        .expect("the bundled scenario logs the wing");
+    assert!(!frames.frames.is_empty());
+    (s, result, frames)
+}
+
+/// The folder's file names, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn run_rrd_is_written_whole() {
+    let (s, result, frames) = bundled();
+    let dir = temp_dir("file");
+    let path = dir.join("run.rrd");
+    record(&RerunTarget::File(path.clone()), &s, &result, Some(&frames)).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(bytes.len() > 1000, "{} bytes", bytes.len());
+    assert_eq!(&bytes[..4], b"RRF2", "Rerun's RRD magic");
+    // Only the finished file: the temporary sibling was renamed.
+    assert_eq!(listing(&dir), ["run.rrd"]);
+
+    // A target that cannot be written: an error naming it, and nothing left behind.
+    let blocker = dir.join("not_a_folder");
+    std::fs::write(&blocker, b"x").unwrap();
+    let bad = blocker.join("run.rrd");
+    let err = record(&RerunTarget::File(bad.clone()), &s, &result, Some(&frames)).unwrap_err();
+    assert!(
+        format!("{err:#}").contains("not_a_folder"),
+        "the message names the path: {err:#}"
+    );
+    assert!(!bad.exists());
+    assert_eq!(listing(&dir), ["not_a_folder", "run.rrd"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `RerunTarget::Spawn` with no viewer listening and none on PATH: an error that says so
+/// (the caller falls back to the file). Runs itself again as a child process with an empty
+/// PATH, so the test's own environment is not changed.
+#[test]
+fn spawn_without_a_viewer_is_an_error() {
+    if std::env::var_os("DOUBLET_RERUN_SPAWN_CHILD").is_some() {
+        let (s, result, frames) = bundled();
+        match record(&RerunTarget::Spawn, &s, &result, Some(&frames)) {
+            Err(e) => {
+                let msg = format!("{e:#}");
+                assert!(msg.contains("cannot stream to a Rerun viewer"), "{msg}");
+                assert!(msg.contains("on PATH"), "{msg}");
+                println!("SPAWN_ERROR_OK");
+            }
+            // A viewer of the developer's was listening on the default port and got the data.
+            Ok(()) => println!("SPAWN_STREAMED_TO_RUNNING_VIEWER"),
+        }
+        return;
+    }
+    let empty = temp_dir("no_path");
+    let out = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "spawn_without_a_viewer_is_an_error",
+            "--nocapture",
+        ])
+        .env("DOUBLET_RERUN_SPAWN_CHILD", "1")
+        .env("PATH", &empty)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("SPAWN_ERROR_OK") || stdout.contains("SPAWN_STREAMED_TO_RUNNING_VIEWER"),
+        "{stdout}"
+    );
+    let _ = std::fs::remove_dir_all(&empty);
+}
+
+#[test]
+fn rerun_sdk_reads_run_rrd() {
+    let Some(python) = std::env::var_os("DOUBLET_PYTHON").filter(|p| !p.is_empty()) else {
+        // Straight to the stderr handle: libtest captures print!/eprint! of passing tests.
+        let _ = std::io::stderr().write_all(
+            b"SKIPPED: rerun_log: DOUBLET_PYTHON is not set (a python with `pip install \
+              rerun-sdk==0.36.3`); `rerun rrd verify` and tests/python/verify_rrd.py were NOT run\n",
+        );
+        return;
+    };
+    let python = PathBuf::from(python);
+    // The `rerun` command of the same rerun-sdk sits beside its python.
+    let rerun = python.with_file_name("rerun");
+    assert!(
+        rerun.exists(),
+        "no `rerun` beside DOUBLET_PYTHON ({}): pip install rerun-sdk==0.36.3 into that venv",
+        rerun.display()
+    );
+    let (s, result, frames) = bundled();
+    let dir = temp_dir("python");
+    write_files(&dir, &s, &result).unwrap();
+    let path = dir.join("run.rrd");
+    // `doublet run` writes run.rrd itself once it is wired in; until then record it here.
+    if !path.exists() {
+        record(&RerunTarget::File(path.clone()), &s, &result, Some(&frames)).unwrap();
+    }
+
+    // CI=1: the rerun CLI then sends no usage analytics (this machine has no network anyway).
+    let out = Command::new(&rerun)
+        .args(["rrd", "verify"])
+        .arg(&path)
+        .env("CI", "1")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", rerun.display()));
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    println!("{text}");
+    assert!(
+        out.status.success(),
+        "rerun rrd verify failed ({}):\n{text}",
+        out.status
+    );
+    assert!(text.contains("verified without error"), "{text}");
+
+    let out = Command::new(&python)
+        .arg("tests/python/verify_rrd.py")
+        .arg(&path)
+        .arg(dir.join("timeseries.csv"))
+        .arg(dir.join("states.csv"))
+        .arg("--wing-frames")
+        .arg(frames.frames.len().to_string())
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", python.display()));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stdout}");
+    assert!(
+        out.status.success(),
+        "verify_rrd.py failed ({}):\n{stdout}\n{stderr}",
+        out.status
+    );
+    assert!(stdout.contains("verify_rrd: OK"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
