@@ -1,0 +1,63 @@
+//! `tests/js/verify_mcap.mjs` (npm's `@mcap/core` McapIndexedReader, zstd chunks through
+//! `fzstd`: summary, statistics, CRCs, topics, schemas, counts, log times, every /structure
+//! /loads /gust /control value exactly equal to timeseries.csv) on a `doublet run` of the
+//! bundled scenario. Runs only when `DOUBLET_NODE_MODULES` names a node_modules folder made by
+//! `npm ci` from tests/js/package-lock.json (`.ci/run` makes it when npm is on PATH); otherwise
+//! it says clearly that it was skipped. The script loads the packages from that folder by
+//! absolute path (ESM ignores NODE_PATH).
+
+use std::io::Write as _;
+use std::path::Path;
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+
+use doublet::run::{simulate, write_files};
+use doublet::scenario;
+
+#[test]
+fn node_mcap_reader_accepts_run_mcap() {
+    let Some(modules) = std::env::var_os("DOUBLET_NODE_MODULES").filter(|p| !p.is_empty()) else {
+        // Straight to the stderr handle: libtest captures print!/eprint! of passing tests, so
+        // the skip is visible in a plain `cargo test` run.
+        let _ = std::io::stderr().write_all(
+            b"SKIPPED: mcap_node: DOUBLET_NODE_MODULES is not set (a node_modules folder from \
+              `npm ci` in tests/js); tests/js/verify_mcap.mjs was NOT run\n",
+        );
+        return;
+    };
+    let modules = std::fs::canonicalize(&modules).unwrap_or_else(|e| {
+        panic!(
+            "DOUBLET_NODE_MODULES={}: {e}",
+            Path::new(&modules).display()
+        )
+    });
+    for package in ["@mcap/core", "fzstd"] {
+        assert!(
+            modules.join(package).join("package.json").is_file(),
+            "DOUBLET_NODE_MODULES={} holds no {package} (npm ci from tests/js/package-lock.json)",
+            modules.display()
+        );
+    }
+    let s = scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap();
+    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let dir = std::env::temp_dir().join(format!("doublet_mcap_node_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    write_files(&dir, &s, &result).unwrap();
+    let out = Command::new("node")
+        .arg("tests/js/verify_mcap.mjs")
+        .arg(dir.join("run.mcap"))
+        .arg(dir.join("timeseries.csv"))
+        .env("DOUBLET_NODE_MODULES", &modules)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run node (DOUBLET_NODE_MODULES is set): {e}"));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stdout}");
+    assert!(
+        out.status.success(),
+        "verify_mcap.mjs failed ({}):\n{stdout}\n{stderr}",
+        out.status
+    );
+    assert!(stdout.contains("verify_mcap.mjs: OK"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
