@@ -21,6 +21,20 @@ pub fn write_atomic_with(
     path: &Path,
     write: impl FnOnce(std::fs::File) -> anyhow::Result<std::fs::File>,
 ) -> anyhow::Result<()> {
+    write_atomic_at(path, |tmp| {
+        let file = write(std::fs::File::create(tmp)?)?;
+        file.sync_all()?;
+        Ok(())
+    })
+}
+
+/// The mechanism under both: `write` creates and fills the temporary sibling at the path it
+/// is given (for writers that open their file themselves, like Rerun's); it is renamed over
+/// `path` when `write` succeeds and removed when it fails.
+pub fn write_atomic_at(
+    path: &Path,
+    write: impl FnOnce(&Path) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -32,12 +46,7 @@ pub fn write_atomic_with(
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| -> anyhow::Result<()> {
-        let file = write(std::fs::File::create(&tmp)?)?;
-        file.sync_all()?;
-        std::fs::rename(&tmp, path)?;
-        Ok(())
-    })();
+    let result = write(&tmp).and_then(|()| Ok(std::fs::rename(&tmp, path)?));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }

@@ -93,6 +93,10 @@ enum Command {
         /// of a job array); writes sweep_summary.shard-i-of-n.json / .csv.
         #[arg(long, value_name = "I/N", value_parser = doublet::sweep::parse_shard)]
         shard: Option<doublet::sweep::Shard>,
+        /// Stream the Rerun recording to a viewer (a running one, or `rerun` from PATH)
+        /// instead of writing run.rrd; the file is written when no viewer can be had.
+        #[arg(long)]
+        spawn: bool,
     },
     /// Write the continuous state space of a scenario with a [structure] table for control-law
     /// design (GAF sweep, Roger fit, state space; no time simulation): A, B, C, D, state, input
@@ -148,7 +152,12 @@ fn main() -> ExitCode {
             out,
             no_files,
         } => doublet::flutter::report::run(&file, json, out, no_files),
-        Command::Run { file, out, shard } => doublet::sweep::run_command(&file, out, shard),
+        Command::Run {
+            file,
+            out,
+            shard,
+            spawn,
+        } => doublet::sweep::run_command(&file, out, shard, spawn),
         Command::SweepSummary { dir } => doublet::sweep::merge_command(&dir),
         Command::Export {
             file,

@@ -13,8 +13,9 @@
 //!   state the outputs of the same row are C x + D u of;
 //! - `summary.json`: peaks (max, min, largest magnitude and their times) of every output,
 //!   the settings, the fit error and the stability margin.
-//! - `run.mcap`: the same inputs and outputs, events and metadata for Foxglove / Lichtblick
-//!   ([`crate::log::mcap`]).
+//! - `run.mcap`: the same inputs, outputs and lag states, events, metadata and the deformed
+//!   wing for Foxglove / Lichtblick ([`crate::log::mcap`]);
+//! - `run.rrd`: the same for the Rerun viewer (cargo feature `rerun`, `crate::log::rerun`).
 //!
 //! Ctrl-C stops the time loop; the files then hold the time simulated so far.
 
@@ -118,6 +119,20 @@ pub struct RunResult {
     /// With `[feedback]`: of the continuous closed loop.
     pub closed_loop_max_real_eigenvalue: Option<f64>,
     pub warnings: Vec<String>,
+}
+
+impl RunResult {
+    /// The value of output `i` of largest magnitude and its time (0 and t = 0 when none).
+    pub fn largest(&self, i: usize) -> (f64, f64) {
+        self.times
+            .iter()
+            .zip(&self.outputs)
+            .map(|(t, y)| (y[i], *t))
+            .fold(
+                (0.0f64, 0.0),
+                |a, b| if b.0.abs() > a.0.abs() { b } else { a },
+            )
+    }
 }
 
 /// Builds the model of a scenario with a `[structure]` table (sweep, fit, state space).
@@ -514,9 +529,21 @@ fn write_plots(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::R
     Ok(())
 }
 
-/// Writes model.json, timeseries.csv, states.csv, summary.json, run.mcap ([`crate::log::mcap`]) and the
+/// Writes model.json, timeseries.csv, states.csv, summary.json, run.mcap, run.rrd (cargo
+/// feature `rerun`, [`crate::log::rerun`]) ([`crate::log::mcap`]) and the
 /// response plots to `dir`.
 pub fn write_files(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::Result<()> {
+    write_files_to(dir, scenario, result, false)
+}
+
+/// [`write_files`]; with `spawn` the Rerun recording streams to a viewer (a running one, or
+/// `rerun` started from PATH) instead of `run.rrd`, which is written when none can be had.
+pub fn write_files_to(
+    dir: &Path,
+    scenario: &Scenario,
+    result: &RunResult,
+    spawn: bool,
+) -> anyhow::Result<()> {
     let model = serde_json::to_string_pretty(&model_json(scenario, result))?;
     write_atomic(&dir.join("model.json"), model.as_bytes())?;
     write_atomic(
@@ -536,6 +563,29 @@ pub fn write_files(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyho
         wing.as_ref(),
         &model,
     )?;
+    #[cfg(feature = "rerun")]
+    {
+        use crate::log::rerun::{RerunTarget, record};
+        let file = RerunTarget::File(dir.join("run.rrd"));
+        let streamed = spawn
+            && match record(&RerunTarget::Spawn, scenario, result, wing.as_ref()) {
+                Ok(()) => true,
+                Err(e) => {
+                    eprintln!(
+                        "warning: {e:#}; writing {} instead",
+                        dir.join("run.rrd").display()
+                    );
+                    false
+                }
+            };
+        if !streamed {
+            record(&file, scenario, result, wing.as_ref())?;
+        }
+    }
+    #[cfg(not(feature = "rerun"))]
+    if spawn {
+        anyhow::bail!("--spawn: this doublet was built without the `rerun` cargo feature");
+    }
     // The plots are a convenience: a failure (e.g. a diverged, non-finite response) is
     // reported but does not fail the run, whose data files are written.
     if let Err(e) = write_plots(dir, scenario, result) {
@@ -544,8 +594,8 @@ pub fn write_files(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyho
     Ok(())
 }
 
-/// The `doublet run` command.
-pub fn run(file: &Path, out: Option<PathBuf>) -> anyhow::Result<()> {
+/// The `doublet run` command; `spawn` streams the Rerun recording to a viewer.
+pub fn run(file: &Path, out: Option<PathBuf>, spawn: bool) -> anyhow::Result<()> {
     // Installed first, so that Ctrl-C during the sweep and fit stops before the first step and
     // still writes the files. A second handler cannot be installed (a library caller with its
     // own): Ctrl-C then keeps that behaviour.
@@ -556,7 +606,7 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> anyhow::Result<()> {
         eprintln!("warning: {w}");
     }
     let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&scenario.name));
-    write_files(&dir, &scenario, &result)?;
+    write_files_to(&dir, &scenario, &result, spawn)?;
     let m = &result.model;
     let mut text = String::new();
     let _ = writeln!(
@@ -578,15 +628,7 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> anyhow::Result<()> {
     for name in m.outputs.iter().map(|s| s.name.as_str()) {
         if name.ends_with("load_factor") || name == "lift" || name == "root_bending_moment" {
             if let Some(i) = m.output_index(name) {
-                let (v, t) = result
-                    .times
-                    .iter()
-                    .zip(&result.outputs)
-                    .map(|(t, y)| (y[i], *t))
-                    .fold(
-                        (0.0f64, 0.0),
-                        |a, b| if b.0.abs() > a.0.abs() { b } else { a },
-                    );
+                let (v, t) = result.largest(i);
                 let _ = writeln!(
                     text,
                     "  peak {name} = {v:.6e} {} at t = {t:.4} s",

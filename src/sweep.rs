@@ -669,7 +669,12 @@ static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// `doublet run FILE [--out DIR] [--shard i/n]`: a sweep when the file has `[sweep]`, else
 /// the plain run ([`run::run`]).
-pub fn run_command(file: &Path, out: Option<PathBuf>, shard: Option<Shard>) -> anyhow::Result<()> {
+pub fn run_command(
+    file: &Path,
+    out: Option<PathBuf>,
+    shard: Option<Shard>,
+    spawn: bool,
+) -> anyhow::Result<()> {
     let Some(sweep) = load(file)? else {
         if let Some(s) = shard {
             bail!(
@@ -679,8 +684,15 @@ pub fn run_command(file: &Path, out: Option<PathBuf>, shard: Option<Shard>) -> a
                 file.display()
             );
         }
-        return run::run(file, out);
+        return run::run(file, out, spawn);
     };
+    if spawn {
+        bail!(
+            "--spawn streams one run to a Rerun viewer; {} has a [sweep], whose cases each \
+             write their run.rrd",
+            file.display()
+        );
+    }
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
     let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&sweep.name));
     let outcome = run_sweep(&sweep, &dir, shard, true, &INTERRUPTED)?;

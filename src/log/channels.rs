@@ -170,15 +170,7 @@ pub fn events(scenario: &Scenario, result: &RunResult) -> Vec<Event> {
         .map(|i| (i, "root_bending_moment"))
         .or_else(|| m.output_index("lift").map(|i| (i, "lift")));
     if let Some((i, name)) = peak_of {
-        let (v, t) = result
-            .times
-            .iter()
-            .zip(&result.outputs)
-            .map(|(t, y)| (y[i], *t))
-            .fold(
-                (0.0f64, 0.0),
-                |a, b| if b.0.abs() > a.0.abs() { b } else { a },
-            );
+        let (v, t) = result.largest(i);
         out.push(Event {
             time: nanos(t),
             level: 2,

@@ -11,6 +11,8 @@
 //!   set once and whose vertex positions (deformed, m) and vertex colours (Δp) are sent per
 //!   decimated frame; `ViewCoordinates` BRU (x aft, y right, z up) of the `wing` frame.
 //! - `info`: a static `TextDocument` with the scenario, flight condition and settings.
+//! - A blueprint (the default layout): the wing and one plot per topic, the lag states,
+//!   events and description in tabs, the time panel on `sim_time`.
 //!
 //! [`RerunTarget::File`] writes a temporary sibling and renames it once the recording is
 //! finished (the footer is written), so a failed run never leaves a half file.
@@ -20,14 +22,18 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use ::rerun::blueprint::{
+    Blueprint, ContainerLike, Grid, Spatial3DView, Tabs, TextDocumentView, TextLogView, TimePanel,
+    TimeSeriesView, Vertical,
+};
 use ::rerun::components::{Color, Position3D, TriangleIndices};
 use ::rerun::{
     EntityPath, EntityPathPart, Mesh3D, RecordingStream, RecordingStreamBuilder, Scalars,
     SeriesLines, TextDocument, TextLog, TimeColumn, ViewCoordinates,
 };
-use anyhow::{Context, bail};
+use anyhow::bail;
 
-use super::channels::{events, nanos, topic_fields};
+use super::channels::{AERO_STATES, events, nanos, topic_fields};
 use crate::log::wing::WingFrames;
 use crate::run::RunResult;
 use crate::scenario::Scenario;
@@ -75,10 +81,12 @@ pub fn record(
     result: &RunResult,
     wing: Option<&WingFrames>,
 ) -> anyhow::Result<()> {
+    let has_wing = wing.is_some_and(|w| !w.frames.is_empty());
     let builder = RecordingStreamBuilder::new("doublet")
         .recording_name(scenario.name.clone())
         // The file was asked for: ignore a `RERUN=off` in the environment.
-        .enabled(true);
+        .enabled(true)
+        .with_blueprint(layout(result, has_wing));
     match target {
         RerunTarget::File(path) => record_file(builder, path, scenario, result, wing),
         RerunTarget::Spawn => {
@@ -105,36 +113,19 @@ fn record_file(
     result: &RunResult,
     wing: Option<&WingFrames>,
 ) -> anyhow::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create folder {}", dir.display()))?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let written = (|| -> anyhow::Result<()> {
-        let rec = builder.save(&tmp)?;
+    crate::files::write_atomic_at(path, |tmp| {
+        let rec = builder.save(tmp)?;
         send_all(&rec, scenario, result, wing)?;
         rec.flush_blocking()
             .map_err(|e| anyhow::anyhow!("cannot flush the recording: {e}"))?;
         // The last handle: dropping it ends the file writer, which writes the footer.
         drop(rec);
-        let len = std::fs::metadata(&tmp)?.len();
-        if len == 0 {
+        if std::fs::metadata(tmp)?.len() == 0 {
             bail!("the recording is empty");
         }
-        std::fs::File::open(&tmp)?.sync_all()?;
-        std::fs::rename(&tmp, path)?;
+        std::fs::File::open(tmp)?.sync_all()?;
         Ok(())
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written.with_context(|| format!("cannot write {}", path.display()))
+    })
 }
 
 /// Sends the whole run to `rec` (columns and static data only, so no default timeline).
@@ -235,6 +226,49 @@ fn send_wing(rec: &RecordingStream, wing: &WingFrames) -> anyhow::Result<()> {
             .columns(std::iter::repeat_n(n, wing.frames.len()))?,
     )?;
     Ok(())
+}
+
+/// The default layout: the wing and one plot per topic in a grid (structure, loads, gust,
+/// control), the lag states, events and run description in tabs below, time on `sim_time`.
+fn layout(result: &RunResult, wing: bool) -> Blueprint {
+    let topics: Vec<&str> = topic_fields(result).iter().map(|(t, _)| *t).collect();
+    let plot = |topic: &str| -> ContainerLike {
+        let name = topic.trim_start_matches('/');
+        TimeSeriesView::new(name)
+            .with_origin(format!("/{name}"))
+            .into()
+    };
+    let mut grid: Vec<ContainerLike> = Vec::new();
+    if wing {
+        grid.push(
+            Spatial3DView::new("wing")
+                .with_origin(format!("/{WING_ENTITY}"))
+                .into(),
+        );
+    }
+    let mut tabs: Vec<ContainerLike> = Vec::new();
+    for t in topics {
+        if t == AERO_STATES {
+            tabs.push(plot(t));
+        } else {
+            grid.push(plot(t));
+        }
+    }
+    tabs.push(
+        TextLogView::new("events")
+            .with_origin(format!("/{EVENTS_ENTITY}"))
+            .into(),
+    );
+    tabs.push(
+        TextDocumentView::new("info")
+            .with_origin(format!("/{INFO_ENTITY}"))
+            .into(),
+    );
+    Blueprint::new(
+        Vertical::new([Grid::new(grid).into(), Tabs::new(tabs).into()]).with_row_shares([3.0, 1.0]),
+    )
+    .with_auto_views(false)
+    .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
 }
 
 fn info_text(scenario: &Scenario, result: &RunResult) -> String {
