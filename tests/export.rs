@@ -5,12 +5,14 @@
 //! is an error naming the option. With `DOUBLET_PYTHON` (a python with numpy and scipy),
 //! `numpy.load` and `scipy.io.loadmat` read the files too.
 
-use std::io::Write as _;
 use std::path::Path;
 use std::process::Command;
 use std::sync::OnceLock;
 use std::sync::atomic::AtomicBool;
 
+mod common;
+
+use common::external::{run_checked, tool_or_skip};
 use doublet::export::reduce::{
     self, balanced_truncation, frequency_response, gramians, lyapunov, lyapunov_residual,
     modal_truncation, sigma_max,
@@ -764,12 +766,11 @@ print("verify_export: OK", z["A"].shape, "balanced-8 error", err, "bound", float
 
 #[test]
 fn python_reads_npz_and_mat() {
-    let Some(python) = std::env::var_os("DOUBLET_PYTHON").filter(|p| !p.is_empty()) else {
-        // Straight to the stderr handle: libtest captures print!/eprint! of passing tests.
-        let _ = std::io::stderr().write_all(
-            b"SKIPPED: export python: DOUBLET_PYTHON is not set (a python with numpy and scipy); \
-              numpy.load / scipy.io.loadmat were NOT run\n",
-        );
+    let Some(python) = tool_or_skip(
+        "DOUBLET_PYTHON",
+        "export python",
+        "a python with numpy and scipy: numpy.load / scipy.io.loadmat",
+    ) else {
         return;
     };
     let b = built();
@@ -785,25 +786,11 @@ fn python_reads_npz_and_mat() {
     reduced.write(&rd, &b.scenario, Format::Mat).unwrap();
     std::fs::rename(rd.join("model.npz"), dir.join("reduced.npz")).unwrap();
     std::fs::rename(rd.join("model.mat"), dir.join("reduced.mat")).unwrap();
-    let out = Command::new(&python)
-        .arg("-c")
-        .arg(PYTHON_CHECK)
-        .arg(&dir)
-        .output()
-        .unwrap_or_else(|e| {
-            panic!(
-                "cannot run DOUBLET_PYTHON={}: {e}",
-                python.to_string_lossy()
-            )
-        });
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    println!("{stdout}");
-    assert!(
-        out.status.success(),
-        "python check failed:\n{stdout}\n{stderr}"
+    run_checked(
+        Command::new(&python).arg("-c").arg(PYTHON_CHECK).arg(&dir),
+        "the numpy/scipy check",
+        "verify_export: OK",
     );
-    assert!(stdout.contains("verify_export: OK"), "{stdout}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

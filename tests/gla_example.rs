@@ -11,12 +11,15 @@
 //! is the committed `examples/gla/gla_gain.json` and the committed closed-loop scenario gives
 //! the same response.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
 use serde_json::Value;
+
+mod common;
+
+use common::external::{run_checked, tool_or_skip};
 
 /// The flap budget the design uses (`--flap-limit-deg` default), deg.
 const FLAP_LIMIT_DEG: f64 = 10.0;
@@ -96,36 +99,25 @@ fn gain_of(v: &Value) -> (Vec<String>, Vec<String>, Vec<f64>) {
 
 #[test]
 fn gla_example_designs_and_alleviates() {
-    let Some(python) = std::env::var_os("DOUBLET_PYTHON").filter(|p| !p.is_empty()) else {
-        let _ = std::io::stderr().write_all(
-            b"SKIPPED: gla_example: DOUBLET_PYTHON is not set (a python with numpy, control, \
-              matplotlib); examples/gla/design_gla.py was NOT run\n",
-        );
+    let Some(python) = tool_or_skip(
+        "DOUBLET_PYTHON",
+        "gla_example",
+        "a python with numpy, control, matplotlib: examples/gla/design_gla.py",
+    ) else {
         return;
     };
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("gla_example_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let out = Command::new(&python)
-        .arg(manifest().join("examples/gla/design_gla.py"))
-        .arg("--doublet")
-        .arg(env!("CARGO_BIN_EXE_doublet"))
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap_or_else(|e| {
-            panic!(
-                "cannot run DOUBLET_PYTHON={}: {e}",
-                python.to_string_lossy()
-            )
-        });
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    println!("{stdout}");
-    assert!(
-        out.status.success(),
-        "design_gla.py failed ({}):\n{stdout}\n{stderr}",
-        out.status
+    run_checked(
+        Command::new(&python)
+            .arg(manifest().join("examples/gla/design_gla.py"))
+            .arg("--doublet")
+            .arg(env!("CARGO_BIN_EXE_doublet"))
+            .arg("--out")
+            .arg(&dir),
+        "design_gla.py",
+        "GLA: K = ",
     );
 
     let result = read_json(&dir.join("gla_result.json"));

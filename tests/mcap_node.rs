@@ -6,23 +6,23 @@
 //! it says clearly that it was skipped. The script loads the packages from that folder by
 //! absolute path (ESM ignores NODE_PATH).
 
-use std::io::Write as _;
 use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
+mod common;
+
+use common::external::{run_checked, tool_or_skip};
 use doublet::run::{simulate, write_files};
 use doublet::scenario;
 
 #[test]
 fn node_mcap_reader_accepts_run_mcap() {
-    let Some(modules) = std::env::var_os("DOUBLET_NODE_MODULES").filter(|p| !p.is_empty()) else {
-        // Straight to the stderr handle: libtest captures print!/eprint! of passing tests, so
-        // the skip is visible in a plain `cargo test` run.
-        let _ = std::io::stderr().write_all(
-            b"SKIPPED: mcap_node: DOUBLET_NODE_MODULES is not set (a node_modules folder from \
-              `npm ci` in tests/js); tests/js/verify_mcap.mjs was NOT run\n",
-        );
+    let Some(modules) = tool_or_skip(
+        "DOUBLET_NODE_MODULES",
+        "mcap_node",
+        "a node_modules folder from `npm ci` in tests/js: tests/js/verify_mcap.mjs",
+    ) else {
         return;
     };
     let modules = std::fs::canonicalize(&modules).unwrap_or_else(|e| {
@@ -43,21 +43,14 @@ fn node_mcap_reader_accepts_run_mcap() {
     let dir = std::env::temp_dir().join(format!("doublet_mcap_node_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     write_files(&dir, &s, &result).unwrap();
-    let out = Command::new("node")
-        .arg("tests/js/verify_mcap.mjs")
-        .arg(dir.join("run.mcap"))
-        .arg(dir.join("timeseries.csv"))
-        .env("DOUBLET_NODE_MODULES", &modules)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run node (DOUBLET_NODE_MODULES is set): {e}"));
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    println!("{stdout}");
-    assert!(
-        out.status.success(),
-        "verify_mcap.mjs failed ({}):\n{stdout}\n{stderr}",
-        out.status
+    run_checked(
+        Command::new("node")
+            .arg("tests/js/verify_mcap.mjs")
+            .arg(dir.join("run.mcap"))
+            .arg(dir.join("timeseries.csv"))
+            .env("DOUBLET_NODE_MODULES", &modules),
+        "verify_mcap.mjs",
+        "verify_mcap.mjs: OK",
     );
-    assert!(stdout.contains("verify_mcap.mjs: OK"), "{stdout}");
     let _ = std::fs::remove_dir_all(&dir);
 }

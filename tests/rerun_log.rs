@@ -6,11 +6,13 @@
 //! clearly that it was skipped.
 #![cfg(feature = "rerun")]
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
+mod common;
+
+use common::external::{run_checked, tool_or_skip};
 use doublet::log::rerun::{RerunTarget, record};
 use doublet::log::wing::{self, WingFrames};
 use doublet::run::{RunResult, simulate, write_files};
@@ -115,12 +117,11 @@ fn spawn_without_a_viewer_is_an_error() {
 
 #[test]
 fn rerun_sdk_reads_run_rrd() {
-    let Some(python) = std::env::var_os("DOUBLET_PYTHON").filter(|p| !p.is_empty()) else {
-        // Straight to the stderr handle: libtest captures print!/eprint! of passing tests.
-        let _ = std::io::stderr().write_all(
-            b"SKIPPED: rerun_log: DOUBLET_PYTHON is not set (a python with `pip install \
-              rerun-sdk==0.36.3`); `rerun rrd verify` and tests/python/verify_rrd.py were NOT run\n",
-        );
+    let Some(python) = tool_or_skip(
+        "DOUBLET_PYTHON",
+        "rerun_log",
+        "a python with `pip install rerun-sdk==0.36.3`: `rerun rrd verify`, tests/python/verify_rrd.py",
+    ) else {
         return;
     };
     let python = PathBuf::from(python);
@@ -135,48 +136,28 @@ fn rerun_sdk_reads_run_rrd() {
     let dir = temp_dir("python");
     write_files(&dir, &s, &result).unwrap();
     let path = dir.join("run.rrd");
-    // `doublet run` writes run.rrd itself once it is wired in; until then record it here.
-    if !path.exists() {
-        record(&RerunTarget::File(path.clone()), &s, &result, Some(&frames)).unwrap();
-    }
+    // write_files (what `doublet run` calls) writes run.rrd.
+    assert!(path.is_file(), "write_files wrote no run.rrd");
 
     // CI=1: the rerun CLI then sends no usage analytics (this machine has no network anyway).
-    let out = Command::new(&rerun)
-        .args(["rrd", "verify"])
-        .arg(&path)
-        .env("CI", "1")
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run {}: {e}", rerun.display()));
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
+    run_checked(
+        Command::new(&rerun)
+            .args(["rrd", "verify"])
+            .arg(&path)
+            .env("CI", "1"),
+        "rerun rrd verify",
+        "verified without error",
     );
-    println!("{text}");
-    assert!(
-        out.status.success(),
-        "rerun rrd verify failed ({}):\n{text}",
-        out.status
+    run_checked(
+        Command::new(&python)
+            .arg("tests/python/verify_rrd.py")
+            .arg(&path)
+            .arg(dir.join("timeseries.csv"))
+            .arg(dir.join("states.csv"))
+            .arg("--wing-frames")
+            .arg(frames.frames.len().to_string()),
+        "verify_rrd.py",
+        "verify_rrd: OK",
     );
-    assert!(text.contains("verified without error"), "{text}");
-
-    let out = Command::new(&python)
-        .arg("tests/python/verify_rrd.py")
-        .arg(&path)
-        .arg(dir.join("timeseries.csv"))
-        .arg(dir.join("states.csv"))
-        .arg("--wing-frames")
-        .arg(frames.frames.len().to_string())
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run {}: {e}", python.display()));
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    println!("{stdout}");
-    assert!(
-        out.status.success(),
-        "verify_rrd.py failed ({}):\n{stdout}\n{stderr}",
-        out.status
-    );
-    assert!(stdout.contains("verify_rrd: OK"), "{stdout}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,6 +1,8 @@
 //! Reference functions shared by the validation tests (each test file includes what it uses).
 #![allow(dead_code)]
 
+pub mod external;
+
 use std::f64::consts::PI;
 
 use num_complex::Complex64;
