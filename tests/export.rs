@@ -681,21 +681,13 @@ fn bad_input_is_an_error_naming_the_option() {
 fn command_writes_the_file_atomically() {
     let dir = std::env::temp_dir().join(format!("doublet_export_cli_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let out = Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .args(["export", SCENARIO, "--format", "npz", "--out"])
-        .arg(&dir)
-        .args(["--reduce", "balanced", "--order", "8"])
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(
-        stdout.contains("reduction balanced: 8 of 22 states"),
-        "{stdout}"
+    let stdout = run_checked(
+        Command::new(env!("CARGO_BIN_EXE_doublet"))
+            .args(["export", SCENARIO, "--format", "npz", "--out"])
+            .arg(&dir)
+            .args(["--reduce", "balanced", "--order", "8"]),
+        "doublet export",
+        "reduction balanced: 8 of 22 states",
     );
     assert!(stdout.contains("error bound"), "{stdout}");
     let files: Vec<String> = std::fs::read_dir(&dir)

@@ -92,21 +92,17 @@ fn spawn_without_a_viewer_is_an_error() {
         return;
     }
     let empty = temp_dir("no_path");
-    let out = Command::new(std::env::current_exe().unwrap())
-        .args([
-            "--exact",
-            "spawn_without_a_viewer_is_an_error",
-            "--nocapture",
-        ])
-        .env("DOUBLET_RERUN_SPAWN_CHILD", "1")
-        .env("PATH", &empty)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
+    let stdout = run_checked(
+        Command::new(std::env::current_exe().unwrap())
+            .args([
+                "--exact",
+                "spawn_without_a_viewer_is_an_error",
+                "--nocapture",
+            ])
+            .env("DOUBLET_RERUN_SPAWN_CHILD", "1")
+            .env("PATH", &empty),
+        "the spawn child test",
+        "SPAWN_",
     );
     assert!(
         stdout.contains("SPAWN_ERROR_OK") || stdout.contains("SPAWN_STREAMED_TO_RUNNING_VIEWER"),
