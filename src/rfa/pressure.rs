@@ -119,7 +119,8 @@ pub fn pressure_output(e: usize) -> String {
 
 impl Fit {
     /// The fit with one more output row per element, `pressure.<e>` (Δp/q, so the state
-    /// space gives Δp in Pa), after the existing rows; `None` without a pressure fit.
+    /// space gives Δp in Pa), after the existing rows; `None` without a pressure fit. Its
+    /// `errors` and summaries stay those of the GAF entries.
     pub fn with_pressure_rows(&self) -> Option<Fit> {
         let p = self.pressure.as_ref()?;
         let mut fit = self.clone();
