@@ -314,32 +314,22 @@ impl CommandInput {
             key: format!("{key}.{name}"),
             message,
         };
-        let allowed: &[&str] = match self.kind.as_str() {
-            "step" => &["amplitude", "start"],
-            "doublet" => &["amplitude", "start", "width"],
-            "sine" => &["amplitude", "start", "frequency_hz", "phase"],
-            "chirp" => &["amplitude", "start", "f0_hz", "f1_hz", "duration", "sweep"],
-            "table" => &["file", "times", "values"],
-            other => {
-                return Err(err(
-                    "kind",
-                    format!(
-                        "unknown command kind \"{other}\"; allowed: \"step\", \"doublet\", \
-                         \"sine\", \"chirp\", \"table\""
-                    ),
-                ));
-            }
-        };
-        if let Some(extra) = self.given_keys().into_iter().find(|k| !allowed.contains(k)) {
-            return Err(err(
-                extra,
-                format!(
-                    "not used by kind \"{}\"; its keys are: {}",
-                    self.kind,
-                    allowed.join(", ")
+        super::kind_keys(
+            "command",
+            &[
+                ("step", &["amplitude", "start"]),
+                ("doublet", &["amplitude", "start", "width"]),
+                ("sine", &["amplitude", "start", "frequency_hz", "phase"]),
+                (
+                    "chirp",
+                    &["amplitude", "start", "f0_hz", "f1_hz", "duration", "sweep"],
                 ),
-            ));
-        }
+                ("table", &["file", "times", "values"]),
+            ],
+            &self.kind,
+            &self.given_keys(),
+        )
+        .map_err(|(k, m)| err(&k, m))?;
         if self.kind == "table" {
             return self.table(file, &err);
         }

@@ -391,30 +391,18 @@ impl GustInput {
             },
             message,
         };
-        let allowed = match self.kind.as_str() {
-            "one_minus_cosine" => KEYS_DISCRETE,
-            "sharp_edged" => KEYS_SHARP,
-            "von_karman" | "dryden" => KEYS_CONTINUOUS,
-            other => {
-                return Err(err(
-                    "kind",
-                    format!(
-                        "unknown gust kind \"{other}\"; allowed: \"one_minus_cosine\", \
-                         \"sharp_edged\", \"von_karman\", \"dryden\""
-                    ),
-                ));
-            }
-        };
-        if let Some(extra) = self.given_keys().into_iter().find(|k| !allowed.contains(k)) {
-            return Err(err(
-                extra,
-                format!(
-                    "not used by kind \"{}\"; its keys are: {}",
-                    self.kind,
-                    allowed.join(", ")
-                ),
-            ));
-        }
+        super::kind_keys(
+            "gust",
+            &[
+                ("one_minus_cosine", KEYS_DISCRETE),
+                ("sharp_edged", KEYS_SHARP),
+                ("von_karman", KEYS_CONTINUOUS),
+                ("dryden", KEYS_CONTINUOUS),
+            ],
+            &self.kind,
+            &self.given_keys(),
+        )
+        .map_err(|(k, m)| err(&k, m))?;
         match self.kind.as_str() {
             "one_minus_cosine" => self.discrete().map_err(|(k, m)| err(k, m)),
             "sharp_edged" => self.sharp().map_err(|(k, m)| err(k, m)),
