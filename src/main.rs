@@ -23,6 +23,20 @@ struct Cli {
     command: Command,
 }
 
+/// The report options of `aero`, `fit` and `flutter`.
+#[derive(clap::Args)]
+struct Report {
+    /// Print one JSON object on stdout instead of the readable table.
+    #[arg(long)]
+    json: bool,
+    /// Output folder for the JSON report and the plots [default: logs/<scenario name>].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Write no files, only print.
+    #[arg(long)]
+    no_files: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Solve the DPM over the scenario's reduced frequencies and report CL, CM, hinge moments
@@ -30,15 +44,8 @@ enum Command {
     Aero {
         /// Scenario file (TOML): [reference], [flow], [[surface]], [[control_surface]], [aero].
         file: PathBuf,
-        /// Print one JSON object on stdout instead of the readable table.
-        #[arg(long)]
-        json: bool,
-        /// Output folder for aero.json and the plots [default: logs/<scenario name>].
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Write no files, only print.
-        #[arg(long)]
-        no_files: bool,
+        #[command(flatten)]
+        report: Report,
     },
     /// Sample the generalized aerodynamic forces Q(ik) of the scenario's modes (plus lift,
     /// pitching moment, root bending and hinge-moment output rows) and fit Roger's rational
@@ -48,15 +55,8 @@ enum Command {
         /// lag_rule, gust_lags, gust_n_lags, optimize_lags, exact_at_zero, exact_at_k, drop_a2,
         /// weighting, k_weights, [[rfa.entry_weight]]).
         file: PathBuf,
-        /// Print one JSON object on stdout instead of the readable summary.
-        #[arg(long)]
-        json: bool,
-        /// Output folder for fit.json and the plots [default: logs/<scenario name>].
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Write no files, only print.
-        #[arg(long)]
-        no_files: bool,
+        #[command(flatten)]
+        report: Report,
     },
     /// Flutter over the [flutter] airspeeds by two methods: eigenvalues of the state space
     /// (Roger fit) and the p-k method on the sampled GAF; prints the flutter speed (m/s TAS)
@@ -66,15 +66,8 @@ enum Command {
         /// Scenario file (TOML) with [structure], [flight] (density) and [flutter] (airspeeds
         /// or airspeed_range + n_airspeeds, method = "both" | "eigen" | "pk", k).
         file: PathBuf,
-        /// Print one JSON object on stdout instead of the readable table.
-        #[arg(long)]
-        json: bool,
-        /// Output folder [default: logs/<scenario name>].
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Write no files, only print.
-        #[arg(long)]
-        no_files: bool,
+        #[command(flatten)]
+        report: Report,
     },
     /// Simulate the aeroelastic response in time: GAF sweep over the [rfa] k list, Roger fit,
     /// state space of [structure] + actuators + aerodynamic lags at [flight], then
@@ -134,24 +127,13 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Aero {
-            file,
-            json,
-            out,
-            no_files,
-        } => run_aero(&file, json, out, no_files),
-        Command::Fit {
-            file,
-            json,
-            out,
-            no_files,
-        } => doublet::rfa::report::run(&file, json, out, no_files),
-        Command::Flutter {
-            file,
-            json,
-            out,
-            no_files,
-        } => doublet::flutter::report::run(&file, json, out, no_files),
+        Command::Aero { file, report: r } => run_aero(&file, r.json, r.out, r.no_files),
+        Command::Fit { file, report: r } => {
+            doublet::rfa::report::run(&file, r.json, r.out, r.no_files)
+        }
+        Command::Flutter { file, report: r } => {
+            doublet::flutter::report::run(&file, r.json, r.out, r.no_files)
+        }
         Command::Run {
             file,
             out,
