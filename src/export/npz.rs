@@ -18,75 +18,55 @@ use npyz::WriterBuilder;
 
 use super::{Data, Variable};
 
+/// The NPY bytes of `values` (`T`'s own dtype) in C order with `shape`.
+fn numbers<T: npyz::AutoSerialize>(
+    shape: &[u64],
+    values: impl IntoIterator<Item = T>,
+) -> anyhow::Result<Vec<u8>> {
+    let mut buf = Vec::new();
+    let mut w = npyz::WriteOptions::<T>::new()
+        .default_dtype()
+        .shape(shape)
+        .writer(&mut buf)
+        .begin_nd()?;
+    w.extend(values)?;
+    w.finish()?;
+    Ok(buf)
+}
+
+/// The NPY bytes of `<U{longest}` strings with `shape`.
+fn strings(shape: &[u64], values: &[&str]) -> anyhow::Result<Vec<u8>> {
+    let width = values.iter().map(|s| s.chars().count()).max().unwrap_or(0);
+    let mut buf = Vec::new();
+    let mut w = npyz::WriteOptions::<str>::new()
+        .dtype(unicode_dtype(width)?)
+        .shape(shape)
+        .writer(&mut buf)
+        .begin_nd()?;
+    for s in values {
+        w.push(*s)?;
+    }
+    w.finish()?;
+    Ok(buf)
+}
+
 /// The NPY bytes of one variable.
 pub fn npy_bytes(data: &Data) -> anyhow::Result<Vec<u8>> {
-    let mut buf = Vec::new();
     match data {
-        Data::Matrix(m) => {
-            let shape = [m.nrows() as u64, m.ncols() as u64];
-            let mut w = npyz::WriteOptions::<f64>::new()
-                .default_dtype()
-                .shape(&shape)
-                .writer(&mut buf)
-                .begin_nd()?;
-            // C order: row by row (nalgebra stores columns, so index explicitly).
-            for i in 0..m.nrows() {
-                for j in 0..m.ncols() {
-                    w.push(&m[(i, j)])?;
-                }
-            }
-            w.finish()?;
-        }
-        Data::Vector(v) => {
-            let mut w = npyz::WriteOptions::<f64>::new()
-                .default_dtype()
-                .shape(&[v.len() as u64])
-                .writer(&mut buf)
-                .begin_nd()?;
-            w.extend(v.iter().copied())?;
-            w.finish()?;
-        }
-        Data::Scalar(x) => {
-            let mut w = npyz::WriteOptions::<f64>::new()
-                .default_dtype()
-                .shape(&[])
-                .writer(&mut buf)
-                .begin_nd()?;
-            w.push(x)?;
-            w.finish()?;
-        }
-        Data::Int(x) => {
-            let mut w = npyz::WriteOptions::<i64>::new()
-                .default_dtype()
-                .shape(&[])
-                .writer(&mut buf)
-                .begin_nd()?;
-            w.push(x)?;
-            w.finish()?;
-        }
+        // C order: row by row (nalgebra stores columns, so index explicitly).
+        Data::Matrix(m) => numbers(
+            &[m.nrows() as u64, m.ncols() as u64],
+            (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])),
+        ),
+        Data::Vector(v) => numbers(&[v.len() as u64], v.iter().copied()),
+        Data::Scalar(x) => numbers(&[], [*x]),
+        Data::Int(x) => numbers(&[], [*x]),
         Data::Strings(list) => {
-            let width = list.iter().map(|s| s.chars().count()).max().unwrap_or(0);
-            let mut w = npyz::WriteOptions::<str>::new()
-                .dtype(unicode_dtype(width)?)
-                .shape(&[list.len() as u64])
-                .writer(&mut buf)
-                .begin_nd()?;
-            for s in list {
-                w.push(s.as_str())?;
-            }
-            w.finish()?;
+            let list: Vec<&str> = list.iter().map(String::as_str).collect();
+            strings(&[list.len() as u64], &list)
         }
-        Data::Text(s) => {
-            let mut w = npyz::WriteOptions::<str>::new()
-                .dtype(unicode_dtype(s.chars().count())?)
-                .shape(&[])
-                .writer(&mut buf)
-                .begin_nd()?;
-            w.push(s.as_str())?;
-            w.finish()?;
-        }
+        Data::Text(s) => strings(&[], &[s.as_str()]),
     }
-    Ok(buf)
 }
 
 /// `<U{n}` (numpy's smallest unicode width is 1, also for empty strings).
