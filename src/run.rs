@@ -49,13 +49,6 @@ pub fn isa_speed_of_sound(altitude: f64) -> f64 {
     (1.4 * 287.053 * t).sqrt()
 }
 
-fn max_real(a: &nalgebra::DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|l| l.re)
-        .fold(f64::NEG_INFINITY, f64::max)
-}
-
 /// Set by the Ctrl-C handler; the time loop checks it every step.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
@@ -250,7 +243,7 @@ pub fn simulate_with_fit(
     };
     let closed_loop_max_re = feedback
         .as_ref()
-        .map(|f| max_real(&f.closed_loop_a(&model)));
+        .map(|f| statespace::max_real_part(&f.closed_loop_a(&model)));
     if let Some(re) = closed_loop_max_re.filter(|re| *re > 0.0) {
         warnings.push(format!(
             "the closed loop is unstable (largest eigenvalue real part {re:.4} 1/s)"

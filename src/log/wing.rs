@@ -106,11 +106,12 @@ pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<
         with_pressure.d[(rows[i], j)]
     });
 
-    // ξ_c = Σ_i xi[c][i] x_i for the displacement columns: q_s scaled, δ of each surface.
+    // ξ_c = scale x_i for each displacement column c: (c, i, scale); q_s scaled, δ of each
+    // surface.
     let states = &result.model.states;
-    let mut xi: Vec<(usize, Vec<(usize, f64)>)> = Vec::new();
+    let mut xi: Vec<(usize, usize, f64)> = Vec::new();
     for (s, scale) in setup.scales.iter().enumerate() {
-        xi.push((s, vec![(s, *scale)]));
+        xi.push((s, s, *scale));
     }
     let n = setup.scales.len();
     for (i, a) in setup.actuators.iter().enumerate() {
@@ -119,7 +120,7 @@ pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<
             .iter()
             .position(|s| s.name == name)
             .with_context(|| format!("no state {name}"))?;
-        xi.push((n + i, vec![(index, 1.0)]));
+        xi.push((n + i, index, 1.0));
     }
 
     // Corner shapes h_c (over b) of every element, images signed as the reduction's.
@@ -130,7 +131,7 @@ pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<
         let image = element.image_of.is_some() && model.reduction != Reduction::Full;
         for corner in element.corners {
             rest.push([(corner[0] * b) as f32, (corner[1] * b) as f32, 0.0]);
-            for (slot, (column, _)) in xi.iter().enumerate() {
+            for (slot, (column, _, _)) in xi.iter().enumerate() {
                 let h = model.modes[*column]
                     .displacement_at(mesh, &model.control_surfaces, e, corner)
                     .unwrap_or(0.0);
@@ -157,10 +158,7 @@ pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<
             break;
         };
         let dp: DVector<f64> = &c_p * x + &d_p * u;
-        let coordinates: Vec<f64> = xi
-            .iter()
-            .map(|(_, terms)| terms.iter().map(|(i, w)| w * x[*i]).sum())
-            .collect();
+        let coordinates: Vec<f64> = xi.iter().map(|(_, i, scale)| scale * x[*i]).collect();
         let positions = rest
             .iter()
             .enumerate()

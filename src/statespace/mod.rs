@@ -388,15 +388,19 @@ pub fn assemble(
     })
 }
 
+/// Largest real part of the eigenvalues of `a` (1/s for a state matrix).
+pub fn max_real_part(a: &DMatrix<f64>) -> f64 {
+    a.complex_eigenvalues()
+        .iter()
+        .map(|l| l.re)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 impl StateSpace {
     /// Largest real part of the eigenvalues of A (1/s): > 0 means the model is unstable
     /// (flutter or divergence at this flight condition).
     pub fn max_real_eigenvalue(&self) -> f64 {
-        self.a
-            .complex_eigenvalues()
-            .iter()
-            .map(|l| l.re)
-            .fold(f64::NEG_INFINITY, f64::max)
+        max_real_part(&self.a)
     }
 
     pub fn output_index(&self, name: &str) -> Option<usize> {
