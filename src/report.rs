@@ -12,46 +12,17 @@ use num_complex::Complex64;
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 
-use crate::aero::FrequencyResult;
+use crate::aero::{FrequencyResult, resolution};
 use crate::files::write_atomic;
 use crate::plot::{Figure, Series};
 use crate::scenario::Scenario;
-
-/// Width-to-length ratio of an element above which `sweep` warns (see
-/// [`crate::geometry::Mesh::widest_element_ratio`]).
-pub const WIDE_ELEMENT_WARNING: f64 = 2.0;
-
-/// k times the longest element length above which `sweep` warns: 2π/8, eight elements per
-/// wavelength of the convected pressure wave e^{-ikx} (the DPM's chordwise error is first
-/// order in k Δx, tests/two_dimensional_limit.rs).
-pub const UNRESOLVED_WAVE: f64 = std::f64::consts::PI / 4.0;
 
 /// Solves every reduced frequency of the scenario in input order, with a progress bar on
 /// stderr (hidden when stderr is not a terminal).
 pub fn sweep(scenario: &Scenario) -> Vec<FrequencyResult> {
     let ks = &scenario.reduced_frequencies;
-    let ratio = scenario.model.mesh.widest_element_ratio();
-    if ratio > WIDE_ELEMENT_WARNING {
-        eprintln!(
-            "warning: {}: some elements are {ratio:.1} times wider than long; the DPM wants elements \
-             about as wide as long (raise nspan or lower nchord there)",
-            scenario.file.display()
-        );
-    }
-    let longest = scenario.model.mesh.longest_element();
-    if let Some(k) = ks
-        .iter()
-        .copied()
-        .filter(|k| k * longest > UNRESOLVED_WAVE)
-        .reduce(f64::max)
-    {
-        eprintln!(
-            "warning: {}: at k = {k} the pressure wave (length 2π b/k) spans fewer than 8 elements \
-             (longest element {:.3} b); results above k = {:.3} are not resolved by this mesh",
-            scenario.file.display(),
-            longest,
-            UNRESOLVED_WAVE / longest
-        );
+    for w in resolution::mesh_warnings(&scenario.model.mesh, ks) {
+        eprintln!("warning: {}: {w}", scenario.file.display());
     }
     let bar = ProgressBar::new(ks.len() as u64).with_style(
         ProgressStyle::with_template(

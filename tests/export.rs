@@ -633,7 +633,12 @@ fn bad_input_is_an_error_naming_the_option() {
     let mut unstable = b.model.clone();
     unstable.a += DMatrix::identity(22, 22) * 2.0;
     let err = balanced_truncation(&unstable, 4).unwrap_err();
-    assert!(err.contains("Re >= 0") && err.contains("0.367457"), "{err}");
+    let rightmost = doublet::statespace::max_real_part(&unstable.a);
+    assert!(rightmost > 0.0);
+    assert!(
+        err.contains("Re >= 0") && err.contains(&format!("{rightmost:.6}")),
+        "{err}"
+    );
     // A scenario without [structure].
     let s = scenario::load(Path::new("scenarios/paper_fig05_rectangular_pitch.toml")).unwrap();
     let err = Export::build(&s, None, false).err().unwrap().to_string();

@@ -334,7 +334,8 @@ fn cli_flutter_json_keys() {
 }
 
 /// The bundled Goland wing on the 6 x 20 mesh (0.3048 m square elements): both methods agree
-/// within 2 % (README convergence table: eigen 129.8 m/s, 70.30 rad/s; p-k 130.0, 70.50).
+/// within 2 % (README convergence table: eigen 166.2 m/s, 70.48 rad/s; p-k 166.3, 70.76;
+/// PanelAero's DLM on the same mesh 166.4, 70.48, tests/goland_reference.rs).
 #[test]
 fn goland_coarse_mesh_both_methods_agree() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/goland_flutter.toml");
@@ -359,6 +360,6 @@ fn goland_coarse_mesh_both_methods_agree() {
     assert_eq!((e.mode.as_str(), p.mode.as_str()), ("mode2", "mode2"));
     assert!(relative(e.airspeed, p.airspeed) < 0.02, "{e:?} vs {p:?}");
     assert!(relative(e.frequency, p.frequency) < 0.02, "{e:?} vs {p:?}");
-    assert!(relative(p.airspeed, 130.0) < 0.01, "{p:?}");
-    assert!(relative(p.frequency, 70.5) < 0.01, "{p:?}");
+    assert!(relative(p.airspeed, 166.3) < 0.01, "{p:?}");
+    assert!(relative(p.frequency, 70.76) < 0.01, "{p:?}");
 }

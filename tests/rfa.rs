@@ -381,7 +381,7 @@ fn rigid_pitch_heave_wing_fits_within_two_percent_with_four_lags() {
 }
 
 #[test]
-fn heave_and_pitch_rows_are_lift_and_moment_times_area() {
+fn heave_and_pitch_rows_are_the_half_wings_lift_and_moment() {
     let s = parse(TOML_WING, Path::new("pitch_heave.toml")).unwrap();
     let area = s.model.mesh.total_area();
     let layout = gaf::GafLayout::new(&s.model);
@@ -400,7 +400,9 @@ fn heave_and_pitch_rows_are_lift_and_moment_times_area() {
         let r = s.model.solve(k);
         let q = layout.evaluate(&r);
         for j in 0..2 {
-            let (cl, cm) = (r.loads[j].cl * area, r.loads[j].cm * area);
+            // The modelled half of the mirrored wing (src/aero/gaf.rs): half of the whole
+            // wing's CL S and CM S b of `doublet aero`.
+            let (cl, cm) = (0.5 * r.loads[j].cl * area, 0.5 * r.loads[j].cm * area);
             let tol = 1e-12 * cl.norm().max(1.0);
             assert!(
                 (q[0][j] - cl).norm() < tol,

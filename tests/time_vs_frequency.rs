@@ -332,11 +332,11 @@ fn gust_response_of_the_state_space_matches_the_inverse_fft_of_the_dpm_solution(
         ),
     ];
     eprintln!("state space vs inverse FFT, of the peak: fitted Q̃ {pipeline:?}, DPM {dpm:?}");
-    // `root_shear` is an output in N, and on the mirrored model the half wing's lift is half
-    // the lift, in the time domain too.
+    // `root_shear` is an output in N, and on the mirrored model both it and `lift` are the
+    // modelled half's lift, in the time domain too.
     let shear = result.model.output_index("root_shear").unwrap();
     assert_eq!(result.model.outputs[shear].unit, "N");
     for (l, r) in lift_sim.iter().zip(&shear_sim) {
-        assert!((r - 0.5 * l).abs() < 1e-9 * lift_sim[0].abs().max(1.0) + 1e-9 * l.abs());
+        assert!((r - l).abs() < 1e-9 * lift_sim[0].abs().max(1.0) + 1e-9 * l.abs());
     }
 }

@@ -21,30 +21,39 @@
 //! `L = q b² Q_heave,j`, and `Q_heave,j = CL_j S / b²`, `Q_pitch,j = CM_j S / b²` (pitch axis at
 //! `moment_axis_x`, CM on S b as in [`crate::aero::loads`]).
 //!
+//! # The modelled half (reflection plane, `mirror = true`)
+//!
+//! As in Nastran's half models (AERO SYMXZ), a mirrored surface's image shapes the flow but
+//! carries no structure: the structure, the actuators and the gust forces describe the
+//! modelled (primary) half. Every row of Q therefore sums over the **modelled elements**
+//! only, the primary elements at y >= 0 (every element of a model without images): a mode
+//! row is the work done on the modelled half, and every load row is that half's load. The
+//! pressures themselves are the whole wing's, images included, solved under the symmetric
+//! or antisymmetric reduction (Eqs. 28-29) or in full. A mirrored model and the same
+//! aircraft built as two surfaces with structure on both halves then give the same flutter
+//! (`tests/half_model.rs`). `doublet aero`'s CL, CM and CH keep the whole wing (images
+//! included, [`crate::aero::loads`]).
+//!
 //! Rows: first the displacement modes (every mode but the gusts, in scenario order), then the
 //! load outputs, so a time-domain model can output them with the same fit:
-//! - `lift` = Σ Δp Δ (= CL S/b², Eq. 34), dimensional L = q b² Q;
-//! - `pitching_moment` about `moment_axis_x`, nose up, = Σ Δp Δ (x_m - ξ) (= CM S/b², Eq. 35),
+//! - `lift` = Σ Δp Δ over the modelled elements, dimensional L = q b² Q (on a model without
+//!   images CL S/b², Eq. 34; on a mirrored one the modelled half's lift);
+//! - `pitching_moment` about `moment_axis_x`, nose up, = Σ Δp Δ (x_m - ξ) (Eq. 35),
 //!   dimensional q b³ Q;
-//! - `root_bending_moment` of the half wing at y > 0 about the x axis, lift outboard positive
-//!   (tip up): Σ_{η_e > 0} Δp_e Δ_e η_e, dimensional q b³ Q. One side only, because the
-//!   two halves' moments cancel in a sum over a whole symmetric wing: on a mirrored model this
-//!   is the primary half's moment; under an antisymmetric reduction it is the right wing's;
+//! - `root_bending_moment` about the x axis at y = 0, lift outboard positive (tip up):
+//!   Σ_{η_e > 0} Δp_e Δ_e η_e, dimensional q b³ Q. One side only (the right wing of a model
+//!   without images), because the two halves' moments cancel in a sum over a whole symmetric
+//!   wing;
 //! - `hinge_moment.<surface>` for every control surface: Σ Δp Δ h_δ, the work on a unit
-//!   rotation of the surface (trailing edge down), dimensional q b³ Q; it equals
-//!   [`FrequencyResult::hinge_moments`] times S/b²;
-//! - `root_shear`: the aerodynamic lift of the half wing at y > 0, Σ_{η_e > 0} Δp_e Δ_e
-//!   (the vertical shear force at the root, up positive), dimensional q b² Q like `lift`. The
-//!   half of `root_bending_moment`'s side: on a mirrored model under the symmetric reduction
-//!   it is half the `lift` row; under the antisymmetric one it is the right wing's lift. It is
-//!   the last row (after the hinge moments), so the rows before it keep their places.
+//!   rotation of the surface (trailing edge down), dimensional q b³ Q; on a model without
+//!   images it equals [`FrequencyResult::hinge_moments`] times S/b²;
+//! - `root_shear`: the lift at η_e > 0, Σ_{η_e > 0} Δp_e Δ_e (the vertical shear force at the
+//!   root, up positive), dimensional q b² Q like `lift`; the side of `root_bending_moment`.
+//!   On a mirrored model it equals `lift`. It is the last row (after the hinge moments), so
+//!   the rows before it keep their places.
 //!
 //! Columns: every mode in scenario order, gusts included (gusts move the air, not the wing,
 //! so they have no row).
-//!
-//! Under a symmetric or antisymmetric reduction the image of every displacement shape takes
-//! the reduction's sign, as the pressures do, so each sum over all elements counts the image
-//! half like the primary half.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use num_complex::Complex64;
@@ -108,6 +117,8 @@ pub struct GafTable {
     pub mach: f64,
     pub layout: GafLayout,
     pub samples: Vec<GafSample>,
+    /// Where the mesh does not resolve these k ([`super::resolution::mesh_warnings`]).
+    pub warnings: Vec<String>,
 }
 
 /// Name of the output row for the hinge moment of a control surface.
@@ -135,44 +146,49 @@ pub fn output_row_names(model: &AeroModel) -> Vec<String> {
     names
 }
 
-/// h of a displacement mode at every doublet point, with the images signed as the reduction
-/// signs their pressures; `None` for a gust.
-fn signed_shape(model: &AeroModel, kind: &ModeKind) -> Option<Vec<f64>> {
+/// h of a displacement mode at every doublet point; `None` for a gust. Only the modelled
+/// elements' values are used (the rows give images no weight).
+fn shape(model: &AeroModel, kind: &ModeKind) -> Option<Vec<f64>> {
     let mode = super::Mode {
         name: String::new(),
         kind: kind.clone(),
     };
-    let mut h = mode.displacement_at_doublets(&model.mesh, &model.control_surfaces)?;
-    if model.reduction != Reduction::Full {
-        let sign = model.reduction.image_sign();
-        for (e, element) in model.mesh.elements.iter().enumerate() {
-            if element.image_of.is_some() {
-                h[e] *= sign;
-            }
-        }
-    }
-    Some(h)
+    mode.displacement_at_doublets(&model.mesh, &model.control_surfaces)
 }
 
 impl GafLayout {
     /// Rows and columns for the model's modes (see the module documentation).
     pub fn new(model: &AeroModel) -> GafLayout {
         let elements = &model.mesh.elements;
-        let area: Vec<f64> = elements.iter().map(|e| e.area).collect();
+        // The modelled half: an image carries no structure and no load (module docs).
+        let modelled: Vec<bool> = elements.iter().map(|e| e.image_of.is_none()).collect();
+        // Δ_e on the modelled elements, 0 on images.
+        let area: Vec<f64> = elements
+            .iter()
+            .zip(&modelled)
+            .map(|(e, &m)| if m { e.area } else { 0.0 })
+            .collect();
+        // The side of the root loads: η > 0.
+        let outboard: Vec<f64> = elements
+            .iter()
+            .zip(&area)
+            .map(|(e, &a)| if e.doublet_point[1] > 0.0 { a } else { 0.0 })
+            .collect();
+        let work = |h: &[f64]| -> Vec<f64> { area.iter().zip(h).map(|(a, h)| a * h).collect() };
         let mut rows = Vec::new();
         for (m, mode) in model.modes.iter().enumerate() {
-            if let Some(h) = signed_shape(model, &mode.kind) {
+            if let Some(h) = shape(model, &mode.kind) {
                 rows.push(GafRow {
                     name: mode.name.clone(),
                     kind: RowKind::Mode(m),
                     // Generalized force, the work of Δp on h at the doublet points.
-                    weights: area.iter().zip(&h).map(|(a, h)| a * h).collect(),
+                    weights: work(&h),
                 });
             }
         }
         let n_mode_rows = rows.len();
         let names = output_row_names(model);
-        // Eq. (34) times S: the total lift.
+        // Eq. (34) times S: the lift.
         rows.push(GafRow {
             name: names[0].clone(),
             kind: RowKind::Lift,
@@ -184,7 +200,8 @@ impl GafLayout {
             kind: RowKind::PitchingMoment,
             weights: elements
                 .iter()
-                .map(|e| e.area * (model.moment_axis_x - e.doublet_point[0]))
+                .zip(&area)
+                .map(|(e, a)| a * (model.moment_axis_x - e.doublet_point[0]))
                 .collect(),
         });
         // The lift of each element acts at its doublet point: arm η about the root (y = 0).
@@ -193,35 +210,23 @@ impl GafLayout {
             kind: RowKind::RootBendingMoment,
             weights: elements
                 .iter()
-                .map(|e| {
-                    let eta = e.doublet_point[1];
-                    if eta > 0.0 { e.area * eta } else { 0.0 }
-                })
+                .zip(&outboard)
+                .map(|(e, a)| a * e.doublet_point[1])
                 .collect(),
         });
         for c in 0..model.control_surfaces.len() {
-            let h =
-                signed_shape(model, &ModeKind::Control { control_surface: c }).unwrap_or_default();
+            let h = shape(model, &ModeKind::Control { control_surface: c }).unwrap_or_default();
             rows.push(GafRow {
                 name: names[3 + c].clone(),
                 kind: RowKind::HingeMoment(c),
-                weights: area.iter().zip(&h).map(|(a, h)| a * h).collect(),
+                weights: work(&h),
             });
         }
-        // The lift of the half wing at y > 0 (the same side as the root bending moment).
+        // The lift at η > 0 (the same side as the root bending moment).
         rows.push(GafRow {
             name: names[3 + model.control_surfaces.len()].clone(),
             kind: RowKind::RootShear,
-            weights: elements
-                .iter()
-                .map(|e| {
-                    if e.doublet_point[1] > 0.0 {
-                        e.area
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
+            weights: outboard,
         });
         let columns = model
             .modes
@@ -315,6 +320,7 @@ pub fn sweep(model: &AeroModel, ks: &[f64], progress: bool) -> GafTable {
         mach: model.mach,
         layout,
         samples,
+        warnings: super::resolution::mesh_warnings(&model.mesh, ks),
     }
 }
 
@@ -359,60 +365,122 @@ name = "gust"
 kind = "gust"
 "#;
 
+    /// The hinge row is the modelled half's hinge moment: half the whole wing's C_H S of
+    /// `doublet aero` under either reduction (both halves carry the same moment).
     #[test]
-    fn hinge_rows_equal_the_solution_hinge_moments() {
-        let s = parse(WING, Path::new("w.toml")).unwrap();
-        let layout = GafLayout::new(&s.model);
-        assert_eq!(layout.n_mode_rows, 2);
-        assert_eq!(
-            layout.row_names(),
-            [
-                "heave",
-                "flap",
-                "lift",
-                "pitching_moment",
-                "root_bending_moment",
-                "hinge_moment.flap",
-                "root_shear"
-            ]
-        );
-        assert!(layout.columns[2].gust && !layout.columns[1].gust);
-        let r = s.model.solve(0.4);
-        let q = layout.evaluate(&r);
-        let area = s.model.mesh.total_area();
-        for j in 0..3 {
-            let hinge = r.hinge_moments[j][0] * area;
-            assert!((q[5][j] - hinge).norm() < 1e-12 * hinge.norm().max(1.0));
-            // The flap mode row is the flap hinge moment.
-            assert!((q[1][j] - q[5][j]).norm() < 1e-12 * q[5][j].norm().max(1.0));
+    fn hinge_rows_are_the_modelled_halfs_hinge_moments() {
+        for symmetry in ["symmetric", "antisymmetric"] {
+            let text = WING.replace(
+                "moment_axis_x = 0.7\n",
+                &format!("moment_axis_x = 0.7\nsymmetry = \"{symmetry}\"\n"),
+            );
+            assert_ne!(text, WING);
+            let s = parse(&text, Path::new("w.toml")).unwrap();
+            let layout = GafLayout::new(&s.model);
+            assert_eq!(layout.n_mode_rows, 2);
+            assert_eq!(
+                layout.row_names(),
+                [
+                    "heave",
+                    "flap",
+                    "lift",
+                    "pitching_moment",
+                    "root_bending_moment",
+                    "hinge_moment.flap",
+                    "root_shear"
+                ]
+            );
+            assert!(layout.columns[2].gust && !layout.columns[1].gust);
+            let r = s.model.solve(0.4);
+            let q = layout.evaluate(&r);
+            let area = s.model.mesh.total_area();
+            for j in 0..3 {
+                let half = 0.5 * r.hinge_moments[j][0] * area;
+                assert!(half.norm() > 1e-3, "{symmetry} column {j}: no hinge moment");
+                assert!((q[5][j] - half).norm() < 1e-12 * half.norm());
+                // The flap mode row is the flap hinge moment.
+                assert!((q[1][j] - q[5][j]).norm() < 1e-12 * q[5][j].norm());
+            }
         }
     }
 
-    /// On a mirrored wing under the symmetric reduction both halves carry the same lift, so
-    /// the half wing's lift (`root_shear`) is half the `lift` row, in every column (motions,
-    /// flap and gust) and at every k.
+    /// The wing of [`WING`] built as two surfaces without `mirror` (the left one from its
+    /// tip at y = -2 to the root), heave, pitch and gust modes.
+    const TWO_HALVES: &str = r#"
+[reference]
+semichord = 1.0
+[flow]
+mach = 0.3
+[[surface]]
+name = "wing"
+root_le = [0.0, 0.0]
+root_chord = 2.0
+tip_le = [0.5, 2.0]
+tip_chord = 1.5
+nchord = 4
+nspan = 3
+[[surface]]
+name = "left"
+root_le = [0.5, -2.0]
+root_chord = 1.5
+tip_le = [0.0, 0.0]
+tip_chord = 2.0
+nchord = 4
+nspan = 3
+[aero]
+k = [0.0]
+moment_axis_x = 0.7
+[[aero.mode]]
+name = "heave"
+kind = "heave"
+[[aero.mode]]
+name = "pitch"
+kind = "pitch"
+axis_x = 0.6
+[[aero.mode]]
+name = "gust"
+kind = "gust"
+"#;
+
+    /// Half-model identity: on the mirrored wing every row is the modelled half's, so the
+    /// work and whole-wing loads of the two-surface wing are twice the mirrored rows, and
+    /// its root loads (one side already) equal them; on the mirrored wing `root_shear` is
+    /// `lift`. Every column, several k, both built and solved independently.
     #[test]
-    fn root_shear_is_half_the_lift_on_a_mirrored_wing() {
-        let s = parse(WING, Path::new("w.toml")).unwrap();
-        assert_eq!(s.model.reduction, Reduction::Symmetric);
-        let layout = GafLayout::new(&s.model);
-        let (lift, shear) = (2, layout.rows.len() - 1);
-        assert_eq!(layout.rows[shear].name, ROOT_SHEAR);
-        assert_eq!(layout.rows[shear].kind, RowKind::RootShear);
+    fn mirrored_rows_are_the_modelled_half_of_the_two_surface_wing() {
+        let mirrored_text = WING
+            .replace("name = \"flap\"\nkind = \"control\"\nsurface = \"flap\"", "name = \"pitch\"\nkind = \"pitch\"\naxis_x = 0.6");
+        assert_ne!(mirrored_text, WING);
+        let mirrored = parse(&mirrored_text, Path::new("m.toml")).unwrap();
+        let explicit = parse(TWO_HALVES, Path::new("e.toml")).unwrap();
+        assert_eq!(mirrored.model.reduction, Reduction::Symmetric);
+        assert_eq!(explicit.model.reduction, Reduction::Full);
+        let (lm, le) = (GafLayout::new(&mirrored.model), GafLayout::new(&explicit.model));
+        assert_eq!(lm.n_mode_rows, 2);
+        let row = |l: &GafLayout, name: &str| l.rows.iter().position(|r| r.name == name).unwrap();
         for k in [0.0, 0.3, 1.1] {
-            let q = layout.evaluate(&s.model.solve(k));
-            for j in 0..layout.columns.len() {
-                let (l, r) = (q[lift][j], q[shear][j]);
-                // Every column lifts, but a steady heave (column 0 at k = 0).
-                assert!(
-                    l.norm() > 1e-3 || (k == 0.0 && j == 0),
-                    "k {k} column {j}: no lift"
-                );
-                assert!(
-                    (r - 0.5 * l).norm() < 1e-12 * l.norm().max(1.0),
-                    "k {k} column {j}: root shear {r} vs lift/2 {}",
-                    0.5 * l
-                );
+            let qm = lm.evaluate(&mirrored.model.solve(k));
+            let qe = le.evaluate(&explicit.model.solve(k));
+            for (name, factor) in [
+                ("heave", 2.0),
+                ("pitch", 2.0),
+                ("lift", 2.0),
+                ("pitching_moment", 2.0),
+                ("root_bending_moment", 1.0),
+                ("root_shear", 1.0),
+            ] {
+                for j in 0..3 {
+                    let (m, e) = (qm[row(&lm, name)][j], qe[row(&le, name)][j]);
+                    assert!(
+                        (e - factor * m).norm() < 1e-9 * e.norm().max(1e-3),
+                        "k {k} {name} column {j}: two surfaces {e}, mirrored {m} x {factor}"
+                    );
+                }
+            }
+            for j in 0..3 {
+                let (lift, shear) = (qm[row(&lm, "lift")][j], qm[row(&lm, ROOT_SHEAR)][j]);
+                assert!(lift.norm() > 1e-3 || (k == 0.0 && j == 0), "k {k} column {j}: no lift");
+                assert!((lift - shear).norm() < 1e-12 * lift.norm().max(1.0));
             }
         }
     }

@@ -6,6 +6,7 @@ pub mod dense;
 pub mod gaf;
 pub mod loads;
 pub mod modes;
+pub mod resolution;
 
 use num_complex::Complex64;
 

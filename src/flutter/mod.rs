@@ -218,6 +218,9 @@ pub fn analyse(
     } else {
         None
     };
+    if let Some(t) = &rfa_table {
+        result.warnings.extend(t.warnings.iter().cloned());
+    }
     if settings.method.eigen() {
         let table = rfa_table.as_ref().expect("swept");
         let samples = crate::rfa::Samples::from_gaf(table);
@@ -233,7 +236,15 @@ pub fn analyse(
     if settings.method.pk() {
         let table = match &rfa_table {
             Some(t) if pk_k == rfa_k => t.clone(),
-            _ => crate::aero::gaf::sweep(&scenario.model, &pk_k, progress),
+            _ => {
+                let t = crate::aero::gaf::sweep(&scenario.model, &pk_k, progress);
+                for w in &t.warnings {
+                    if !result.warnings.contains(w) {
+                        result.warnings.push(w.clone());
+                    }
+                }
+                t
+            }
         };
         let model = pk::PkModel::new(scenario, setup, &table)
             .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;

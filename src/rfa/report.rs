@@ -345,7 +345,9 @@ pub fn run(file: &Path, json: bool, out: Option<PathBuf>, no_files: bool) -> any
     let ks = scenario.rfa.k_samples();
     let table_data = gaf::sweep(&scenario.model, &ks, true);
     let samples = Samples::from_gaf(&table_data);
-    let fit = super::fit(&samples, &scenario.rfa).with_context(|| format!("{}", file.display()))?;
+    let mut fit =
+        super::fit(&samples, &scenario.rfa).with_context(|| format!("{}", file.display()))?;
+    fit.warnings.splice(0..0, table_data.warnings.iter().cloned());
     for w in &fit.warnings {
         eprintln!("warning: {w}");
     }
