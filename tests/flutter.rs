@@ -12,7 +12,7 @@ use num_complex::Complex64;
 
 /// The BACT-like section of scenarios/bact_section_gust.toml, cg moved aft to 0.26 m (28 %
 /// of the chord behind the elastic axis at mid-chord), no structural damping, a coarse mesh
-/// and dense k samples below 0.6 (flutter at k ≈ 0.08): it flutters in pitch near 72 m/s.
+/// and dense k samples below 0.6 (flutter at k ≈ 0.06): it flutters in pitch near 103 m/s.
 const SECTION: &str = r#"
 name = "section_flutter"
 [reference]

@@ -23,7 +23,7 @@ use common::external::{run_checked, tool_or_skip};
 
 /// The flap budget the design uses (`--flap-limit-deg` default), deg.
 const FLAP_LIMIT_DEG: f64 = 10.0;
-/// Peak root-bending-moment reduction required. The design predicts 16.3 % on this section:
+/// Peak root-bending-moment reduction required. The design predicts 17.8 % on this section:
 /// the flap (25 % chord over 30 % of the span) is a weak lift device next to a gust over the
 /// whole wing (cancelling the quasi-steady gust lift of U_ds/U = 0.11 rad would take of the
 /// order of 40 deg of flap), so 10 deg buys tens of percent at best. 10 % fails a loop that does
