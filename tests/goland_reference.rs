@@ -168,7 +168,12 @@ fn strip_flutter(density: f64) -> (f64, f64) {
 /// Flutter of scenarios/goland_flutter.toml (p-k, its own [rfa] k) on a mesh and density.
 fn doublet_flutter(nchord: usize, nspan: usize, density: f64) -> (f64, f64) {
     let text = std::fs::read_to_string("scenarios/goland_flutter.toml").unwrap();
-    for from in ["nchord = 12", "nspan = 40", "density = 1.02", "method = \"both\""] {
+    for from in [
+        "nchord = 12",
+        "nspan = 40",
+        "density = 1.02",
+        "method = \"both\"",
+    ] {
         assert!(text.contains(from), "{from}");
     }
     let text = text
@@ -222,7 +227,10 @@ fn doublet_matches_the_panelaero_dlm_on_each_mesh_and_exceeds_strip_theory() {
             100.0 * dw
         );
         assert!(du.abs() < 0.02 && dw.abs() < 0.02, "mesh {nc} x {ns}");
-        assert!(u > strip, "mesh {nc} x {ns}: {u} m/s not above strip theory {strip} m/s");
+        assert!(
+            u > strip,
+            "mesh {nc} x {ns}: {u} m/s not above strip theory {strip} m/s"
+        );
         checked += 1;
     }
     assert!(checked >= 4, "{checked} meshes in the reference");

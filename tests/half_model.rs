@@ -41,7 +41,11 @@ fn flutter_points(s: &Scenario) -> (Vec<(f64, f64)>, Vec<f64>) {
     let points = [&r.eigen, &r.pk]
         .into_iter()
         .map(|m| {
-            let c = m.as_ref().unwrap().flutter().expect("flutter in the airspeed range");
+            let c = m
+                .as_ref()
+                .unwrap()
+                .flutter()
+                .expect("flutter in the airspeed range");
             (c.airspeed, c.frequency)
         })
         .collect();
@@ -79,7 +83,10 @@ fn assert_same_half_wing_loads(mirrored: &Scenario, explicit: &Scenario) {
     let (pm, pe) = (peaks(mirrored, &names), peaks(explicit, &names));
     for ((n, a), b) in names.iter().zip(&pm).zip(&pe) {
         assert!(a.abs() > 0.0, "{n}: no load");
-        assert!(relative(*b, *a) < IDENTITY, "{n}: mirrored {a}, two surfaces {b}");
+        assert!(
+            relative(*b, *a) < IDENTITY,
+            "{n}: mirrored {a}, two surfaces {b}"
+        );
     }
 }
 
@@ -90,9 +97,7 @@ fn goland_text() -> String {
     let text = edit(&text, "nspan = 40", "nspan = 8");
     // A short run with a gust for the loads.
     let text = edit(&text, "duration = 2.0", "duration = 0.2");
-    format!(
-        "{text}\n[gust]\nkind = \"one_minus_cosine\"\ngradient = 20.0\namplitude = 5.0\n"
-    )
+    format!("{text}\n[gust]\nkind = \"one_minus_cosine\"\ngradient = 20.0\namplitude = 5.0\n")
 }
 
 #[test]
@@ -166,12 +171,10 @@ fn goland_beam_mirrored_equals_two_surfaces() {
 fn section_on_a_mirrored_wing_equals_two_surfaces() {
     let text = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap();
     let text = edit(&text, "nchord = 8", "nchord = 4");
-    
+
     let text = edit(&text, "cg_x = 0.2032 ", "cg_x = 0.26 ");
     let text = edit(&text, "duration = ", "duration = 0.3 #");
-    let text = format!(
-        "{text}\n[flutter]\nairspeed_range = [20.0, 300.0]\nn_airspeeds = 29\n"
-    );
+    let text = format!("{text}\n[flutter]\nairspeed_range = [20.0, 300.0]\nn_airspeeds = 29\n");
     let mirrored = parse(&text, "section_mirrored.toml");
     let two = edit(&text, "\nmirror = true", "\nmirror = false");
     let two = edit(

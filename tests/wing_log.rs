@@ -30,7 +30,13 @@ fn element_pressures_integrate_to_the_lift_output() {
         .elements
         .iter()
         // The loads are the modelled half's (src/aero/gaf.rs): the images carry none.
-        .map(|e| if e.image_of.is_none() { e.area * b * b } else { 0.0 })
+        .map(|e| {
+            if e.image_of.is_none() {
+                e.area * b * b
+            } else {
+                0.0
+            }
+        })
         .collect();
     let lift = result.model.output_index("lift").unwrap();
     let rbm = result.model.output_index("root_bending_moment").unwrap();

@@ -448,14 +448,19 @@ kind = "gust"
     /// `lift`. Every column, several k, both built and solved independently.
     #[test]
     fn mirrored_rows_are_the_modelled_half_of_the_two_surface_wing() {
-        let mirrored_text = WING
-            .replace("name = \"flap\"\nkind = \"control\"\nsurface = \"flap\"", "name = \"pitch\"\nkind = \"pitch\"\naxis_x = 0.6");
+        let mirrored_text = WING.replace(
+            "name = \"flap\"\nkind = \"control\"\nsurface = \"flap\"",
+            "name = \"pitch\"\nkind = \"pitch\"\naxis_x = 0.6",
+        );
         assert_ne!(mirrored_text, WING);
         let mirrored = parse(&mirrored_text, Path::new("m.toml")).unwrap();
         let explicit = parse(TWO_HALVES, Path::new("e.toml")).unwrap();
         assert_eq!(mirrored.model.reduction, Reduction::Symmetric);
         assert_eq!(explicit.model.reduction, Reduction::Full);
-        let (lm, le) = (GafLayout::new(&mirrored.model), GafLayout::new(&explicit.model));
+        let (lm, le) = (
+            GafLayout::new(&mirrored.model),
+            GafLayout::new(&explicit.model),
+        );
         assert_eq!(lm.n_mode_rows, 2);
         let row = |l: &GafLayout, name: &str| l.rows.iter().position(|r| r.name == name).unwrap();
         for k in [0.0, 0.3, 1.1] {
@@ -479,7 +484,10 @@ kind = "gust"
             }
             for j in 0..3 {
                 let (lift, shear) = (qm[row(&lm, "lift")][j], qm[row(&lm, ROOT_SHEAR)][j]);
-                assert!(lift.norm() > 1e-3 || (k == 0.0 && j == 0), "k {k} column {j}: no lift");
+                assert!(
+                    lift.norm() > 1e-3 || (k == 0.0 && j == 0),
+                    "k {k} column {j}: no lift"
+                );
                 assert!((lift - shear).norm() < 1e-12 * lift.norm().max(1.0));
             }
         }

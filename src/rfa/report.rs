@@ -347,7 +347,8 @@ pub fn run(file: &Path, json: bool, out: Option<PathBuf>, no_files: bool) -> any
     let samples = Samples::from_gaf(&table_data);
     let mut fit =
         super::fit(&samples, &scenario.rfa).with_context(|| format!("{}", file.display()))?;
-    fit.warnings.splice(0..0, table_data.warnings.iter().cloned());
+    fit.warnings
+        .splice(0..0, table_data.warnings.iter().cloned());
     for w in &fit.warnings {
         eprintln!("warning: {w}");
     }

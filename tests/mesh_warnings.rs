@@ -1,0 +1,74 @@
+//! The mesh advice (`src/aero/resolution.rs`) reaches every command that solves the DPM, not
+//! only `doublet aero`: elements four times wider than long on the bundled BACT section
+//! (40 chordwise elements instead of 8) give the wide-element warning from `aero`, `fit`,
+//! `run`, `flutter`, `export` and a sweep, and the bundled mesh gives none.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const WIDE: &str = "times wider than long";
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "doublet_mesh_warnings_{name}_{}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The scenario file `name` with nchord = 40 (elements 0.010 m long, 0.041 m wide) when
+/// `wide`, written into `dir`.
+fn scenario(dir: &Path, name: &str, wide: bool) -> PathBuf {
+    let text = std::fs::read_to_string(Path::new("scenarios").join(name)).unwrap();
+    assert!(text.contains("\nnchord = 8\n"));
+    let text = if wide {
+        text.replacen("\nnchord = 8\n", "\nnchord = 40\n", 1)
+    } else {
+        text
+    };
+    let text = format!("{text}\n[flutter]\nairspeeds = [20.0, 40.0]\n");
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn stderr_of(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_doublet"))
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(out.status.success(), "doublet {args:?}: {stderr}");
+    stderr
+}
+
+#[test]
+fn every_command_that_solves_the_dpm_warns_about_wide_elements() {
+    let dir = temp_dir("wide");
+    for (wide, expect) in [(true, true), (false, false)] {
+        let file = scenario(&dir, "bact_section_gust.toml", wide);
+        let sweep = scenario(&dir, "section_gust_length_sweep.toml", wide);
+        let (f, s) = (file.to_str().unwrap(), sweep.to_str().unwrap());
+        let out = dir.join("out");
+        let o = out.to_str().unwrap();
+        for args in [
+            vec!["aero", f, "--no-files"],
+            vec!["fit", f, "--no-files"],
+            vec!["flutter", f, "--no-files"],
+            vec!["run", f, "--out", o],
+            vec!["export", f, "--format", "json", "--out", o],
+            vec!["run", s, "--out", o],
+        ] {
+            let stderr = stderr_of(&args);
+            assert_eq!(
+                stderr.contains(WIDE),
+                expect,
+                "doublet {} (nchord 40: {wide}): {stderr}",
+                args[0]
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
