@@ -10,7 +10,7 @@
 //! after Eq. 10):
 //!
 //! ```text
-//! Q_ij(ik) = Σ_e Δp_e^(j)(k) Δ_e h_i(e)
+//! Q_ij(ik) = Σ_e Δp_e^(j)(k) Δ_e h_i(e)        (e over the modelled elements)
 //! ```
 //!
 //! with Δp over the dynamic pressure q, element areas Δ over b² and h over b (lengths over the
@@ -19,7 +19,8 @@
 //! gust angle w_g/U. The dimensional generalized force conjugate to coordinate i is
 //! `F_i = q b³ Σ_j Q_ij ξ_j`; for the heave row this is the lift times b, so
 //! `L = q b² Q_heave,j`, and `Q_heave,j = CL_j S / b²`, `Q_pitch,j = CM_j S / b²` (pitch axis at
-//! `moment_axis_x`, CM on S b as in [`crate::aero::loads`]).
+//! `moment_axis_x`, CM on S b as in [`crate::aero::loads`]) on a model without images; half
+//! of these on a mirrored one, whose sums cover the modelled half only (below).
 //!
 //! # The modelled half (reflection plane, `mirror = true`)
 //!
