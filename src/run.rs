@@ -24,7 +24,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::DVector;
 use serde_json::{Map, Value, json};
@@ -34,7 +34,7 @@ use crate::files::write_atomic;
 use crate::plot::{Figure, Series};
 use crate::rfa::report::file_part;
 use crate::rfa::{self, Samples};
-use crate::scenario::{self, RunSetup, Scenario};
+use crate::scenario::{self, Plant, RunSetup, Scenario};
 use crate::sim::gust::Gust;
 use crate::sim::integrate::zero_order_hold;
 use crate::sim::turbulence::{dryden_filter, von_karman_filter, white_noise};
@@ -58,7 +58,7 @@ static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 ///
 /// Under continuous turbulence the model's first input is the white noise instead
 /// ([`crate::statespace::gust_filter`]): see [`turbulence_inputs_at`].
-pub fn inputs_at(setup: &RunSetup, t: f64) -> DVector<f64> {
+pub fn inputs_at(plant: &Plant, setup: &RunSetup, t: f64) -> DVector<f64> {
     let u = setup.flight.airspeed;
     let s = u * (t - setup.gust_start_time);
     let (w, dw, ddw) = match &setup.gust {
@@ -67,21 +67,21 @@ pub fn inputs_at(setup: &RunSetup, t: f64) -> DVector<f64> {
         _ => (0.0, 0.0, 0.0),
     };
     let mut v = vec![w, u * dw, u * u * ddw];
-    v.extend(commands_at(setup, t));
+    v.extend(commands_at(plant, setup, t));
     DVector::from_vec(v)
 }
 
 /// The input vector under continuous turbulence: the noise sample, then the commands.
-pub fn turbulence_inputs_at(setup: &RunSetup, t: f64, noise: f64) -> DVector<f64> {
+pub fn turbulence_inputs_at(plant: &Plant, setup: &RunSetup, t: f64, noise: f64) -> DVector<f64> {
     let mut v = vec![noise];
-    v.extend(commands_at(setup, t));
+    v.extend(commands_at(plant, setup, t));
     DVector::from_vec(v)
 }
 
 /// The open-loop command (rad) of every actuator at t: the sum of its `[[command]]` signals.
-fn commands_at(setup: &RunSetup, t: f64) -> Vec<f64> {
+fn commands_at(plant: &Plant, setup: &RunSetup, t: f64) -> Vec<f64> {
     let mut v = Vec::new();
-    for a in 0..setup.actuators.len() {
+    for a in 0..plant.actuators.len() {
         v.push(
             setup
                 .commands
@@ -130,13 +130,7 @@ impl RunResult {
 
 /// Builds the model of a scenario with a `[structure]` table (sweep, fit, state space).
 pub fn build_model(scenario: &Scenario, progress: bool) -> anyhow::Result<(StateSpace, rfa::Fit)> {
-    if scenario.run.is_none() {
-        bail!(
-            "{}: `structure`: missing: `doublet run` needs a [structure] table (kind = \"section\"), \
-             [flight] and [simulation]",
-            scenario.file.display()
-        );
-    }
+    scenario.run_setup("run")?;
     let fit = fit_aero(scenario, progress)?;
     let model = model_from_fit(scenario, &fit)?;
     Ok((model, fit))
@@ -165,15 +159,13 @@ pub fn fit_aero(scenario: &Scenario, progress: bool) -> anyhow::Result<rfa::Fit>
 /// The state space of a scenario with a `[structure]` table from an existing fit (the one
 /// [`fit_aero`] gives for the same aerodynamic model).
 pub fn model_from_fit(scenario: &Scenario, fit: &rfa::Fit) -> anyhow::Result<StateSpace> {
-    let Some(setup) = &scenario.run else {
-        bail!("{}: no [structure] table", scenario.file.display());
-    };
+    let (plant, setup) = scenario.run_setup("run")?;
     let model = statespace::assemble(
-        &setup.structure,
-        &setup.actuators,
+        &plant.structure,
+        &plant.actuators,
         fit,
         scenario.semichord,
-        &setup.scales,
+        &plant.scales,
         &setup.flight,
     )
     .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.file.display()))?;
@@ -217,9 +209,7 @@ pub fn simulate_with_fit(
         Some(f) => (model_from_fit(scenario, f)?, f.clone()),
         None => build_model(scenario, progress)?,
     };
-    let Some(setup) = &scenario.run else {
-        bail!("{}: no [structure] table", scenario.file.display());
-    };
+    let (plant, setup) = scenario.run_setup("run")?;
     let mut warnings = fit.warnings.clone();
     // The aerodynamics use flow.mach; the airspeed and altitude imply their own Mach number.
     let implied = setup.flight.airspeed / isa_speed_of_sound(setup.flight.altitude);
@@ -278,8 +268,8 @@ pub fn simulate_with_fit(
     for k in 0..=steps {
         let t = k as f64 * dt;
         let mut u = match &noise {
-            Some(n) => turbulence_inputs_at(setup, t, n[k]),
-            None => inputs_at(setup, t),
+            Some(n) => turbulence_inputs_at(plant, setup, t, n[k]),
+            None => inputs_at(plant, setup, t),
         };
         if let Some(f) = &feedback {
             f.apply(&x, &mut u);
@@ -409,7 +399,7 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
     json!({
         "scenario": scenario.name,
         "file": scenario.file.display().to_string(),
-        "structure": setup.map(|s| s.structure.kind.clone()),
+        "structure": scenario.plant.as_ref().map(|p| p.structure.kind.clone()),
         "flight": setup.map(|s| json!({
             "airspeed": s.flight.airspeed, "density": s.flight.density,
             "altitude": s.flight.altitude, "dynamic_pressure": s.flight.dynamic_pressure(),
@@ -433,8 +423,8 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
             Gust::VonKarman { intensity, scale, seed } => json!({"kind": "von_karman",
                 "intensity": intensity, "scale": scale, "seed": seed}),
         }),
-        "commands": setup.map(|s| s.commands.iter()
-            .map(|(a, c)| json!({"surface": s.actuators[*a].surface, "command": format!("{c:?}")}))
+        "commands": setup.zip(scenario.plant.as_ref()).map(|(s, p)| s.commands.iter()
+            .map(|(a, c)| json!({"surface": p.actuators[*a].surface, "command": format!("{c:?}")}))
             .collect::<Vec<_>>()),
         "model": {"states": m.states.len(), "inputs": m.inputs.len(), "outputs": m.outputs.len(),
                   "max_real_eigenvalue": result.max_real_eigenvalue,

@@ -160,8 +160,8 @@ pub struct ActuatorInput {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlightInput {
-    /// U, m/s TAS.
-    pub airspeed: f64,
+    /// U, m/s TAS; needed by `doublet run` and `export`, not by `flutter` (its own airspeeds).
+    pub airspeed: Option<f64>,
     /// ρ, kg/m³.
     pub density: f64,
     /// m (for the CS-25 gust velocity when `[gust]` gives no amplitude nor altitude); default 0.
@@ -296,20 +296,56 @@ pub struct Scenario {
     pub reduced_frequencies: Vec<f64>,
     /// Options of `doublet fit` (defaults when the file has no `[rfa]` table).
     pub rfa: RfaSettings,
-    /// What `doublet run` needs, when the file has a `[structure]` table.
+    /// The structure and actuators, when the file has a `[structure]` table.
+    pub plant: Option<Plant>,
+    /// ρ of `[flight]` (kg/m³), required with a `[structure]` table.
+    pub air_density: Option<f64>,
+    /// What `doublet run` needs: a `[structure]` table, `[flight]` with the airspeed and
+    /// `[simulation]` ([`Scenario::run_setup`] names what is missing).
     pub run: Option<RunSetup>,
+    /// Why `run` is `None` on a scenario with a plant: (key, message).
+    run_missing: Option<(String, String)>,
     /// The `[flutter]` table (needs `[structure]` and `[flight]`).
     pub flutter: Option<crate::flutter::FlutterSettings>,
 }
 
-/// The validated `doublet run` tables (SI units).
+impl Scenario {
+    /// The plant and the `doublet run` tables, or an error naming the missing key and what
+    /// the command needs (`command`: the command's name, for the message).
+    pub fn run_setup(&self, command: &str) -> Result<(&Plant, &RunSetup), ScenarioError> {
+        if let (Some(p), Some(r)) = (&self.plant, &self.run) {
+            return Ok((p, r));
+        }
+        let (key, message) = self.run_missing.clone().unwrap_or_else(|| {
+            (
+                "structure".into(),
+                "missing: a [structure] table (kind = \"section\", \"beam\" or \"modal\"), \
+                 [flight] and [simulation]"
+                    .into(),
+            )
+        });
+        Err(ScenarioError::Invalid {
+            file: self.file.clone(),
+            key,
+            message: format!("{message}; `doublet {command}` needs them"),
+        })
+    }
+}
+
+/// The aeroelastic plant of a scenario with a `[structure]` table: the structure and the
+/// actuated control surfaces whose generalized forces the GAF columns give (SI units).
 #[derive(Debug, Clone)]
-pub struct RunSetup {
+pub struct Plant {
     pub structure: StructuralModel,
     /// `ξ_j = scales[j] q_j`: the aero coordinate of each structural coordinate.
     pub scales: Vec<f64>,
     /// In the order of the aero control modes (after the structural modes).
     pub actuators: Vec<Actuator>,
+}
+
+/// The validated `doublet run` tables (SI units).
+#[derive(Debug, Clone)]
+pub struct RunSetup {
     pub flight: Flight,
     pub duration: f64,
     pub time_step: f64,
@@ -590,15 +626,18 @@ impl Validator<'_> {
             Some(r) => self.rfa(r, &model)?,
             None => RfaSettings::default(),
         };
-        let run = match run_parts {
-            Some((structure, scales, actuators)) => {
-                Some(self.run_setup(&input, structure, scales, actuators)?)
-            }
-            None => None,
+        let plant = run_parts.map(|(structure, scales, actuators)| Plant {
+            structure,
+            scales,
+            actuators,
+        });
+        let (air_density, run, run_missing) = match &plant {
+            Some(p) => self.run_tables(&input, p)?,
+            None => (None, None, None),
         };
         let flutter = match &input.flutter {
             Some(f) => {
-                if run.is_none() {
+                if plant.is_none() {
                     return Err(self.error(
                         "flutter",
                         "needs a [structure] table (and [flight] for the density)",
@@ -615,7 +654,10 @@ impl Validator<'_> {
             reduced_frequencies,
             model,
             rfa,
+            plant,
+            air_density,
             run,
+            run_missing,
             flutter,
         })
     }
@@ -695,27 +737,23 @@ impl Validator<'_> {
         Ok(out)
     }
 
-    /// `[flight]`, `[simulation]`, `[gust]` and `[[command]]` of a scenario with a structure.
-    fn run_setup(
+    /// `[flight]` and, when the file asks for a run, `[simulation]`, `[gust]` and
+    /// `[[command]]` of a scenario with a structure: the air density, the run tables (or why
+    /// there are none). A file with none of the run tables ([simulation], [gust], [[command]],
+    /// [feedback], [log], [sweep]) is a `fit` / `flutter` case: it needs no airspeed.
+    #[allow(clippy::type_complexity)]
+    fn run_tables(
         &self,
         input: &ScenarioFile,
-        structure: StructuralModel,
-        scales: Vec<f64>,
-        actuators: Vec<Actuator>,
-    ) -> Checked<RunSetup> {
+        plant: &Plant,
+    ) -> Checked<(Option<f64>, Option<RunSetup>, Option<(String, String)>)> {
         let Some(f) = &input.flight else {
             return Err(self.error(
                 "flight",
-                "missing: a [structure] needs [flight] with airspeed (m/s TAS) and density (kg/m^3)",
+                "missing: a [structure] needs [flight] with density (kg/m^3) and, for `doublet \
+                 run`, airspeed (m/s TAS)",
             ));
         };
-        let airspeed = self.finite("flight.airspeed", f.airspeed)?;
-        if !(airspeed > 0.0) {
-            return Err(self.error(
-                "flight.airspeed",
-                format!("must be > 0 (m/s, true airspeed), got {airspeed}"),
-            ));
-        }
         let density = self.finite("flight.density", f.density)?;
         if !(density > 0.0) {
             return Err(self.error(
@@ -723,11 +761,43 @@ impl Validator<'_> {
                 format!("must be > 0 (kg/m^3), got {density}"),
             ));
         }
+        let asks_for_run = input.simulation.is_some()
+            || input.gust.is_some()
+            || !input.command.is_empty()
+            || input.feedback.is_some()
+            || input.log.is_some()
+            || input.sweep.is_some();
+        if !asks_for_run {
+            if let Some(u) = f.airspeed {
+                self.airspeed(u)?;
+            }
+            let missing = (
+                "simulation".to_string(),
+                "missing: [simulation] with duration and time_step (s)".to_string(),
+            );
+            let missing = match f.airspeed {
+                Some(_) => missing,
+                None => (
+                    "flight.airspeed".to_string(),
+                    "missing: the true airspeed (m/s TAS) of the run, and [simulation] with \
+                     duration and time_step (s)"
+                        .to_string(),
+                ),
+            };
+            return Ok((Some(density), None, Some(missing)));
+        }
+        let Some(airspeed) = f.airspeed else {
+            return Err(self.error(
+                "flight.airspeed",
+                "missing: a run needs the true airspeed (m/s TAS)",
+            ));
+        };
+        let airspeed = self.airspeed(airspeed)?;
         let altitude = self.finite("flight.altitude", f.altitude.unwrap_or(0.0))?;
         let Some(sim) = &input.simulation else {
             return Err(self.error(
                 "simulation",
-                "missing: a [structure] needs [simulation] with duration and time_step (s)",
+                "missing: a run needs [simulation] with duration and time_step (s)",
             ));
         };
         let duration = self.finite("simulation.duration", sim.duration)?;
@@ -777,7 +847,7 @@ impl Validator<'_> {
             }
             None => None,
         };
-        let commands = self.commands(&input.command, &actuators)?;
+        let commands = self.commands(&input.command, &plant.actuators)?;
         let feedback = match &input.feedback {
             Some(f) => {
                 let dir = self.file.parent().unwrap_or(Path::new("."));
@@ -788,10 +858,7 @@ impl Validator<'_> {
             None => None,
         };
         let log = self.log(input.log.as_ref(), time_step)?;
-        Ok(RunSetup {
-            structure,
-            scales,
-            actuators,
+        let run = RunSetup {
             flight: Flight {
                 airspeed,
                 density,
@@ -804,7 +871,20 @@ impl Validator<'_> {
             commands,
             feedback,
             log,
-        })
+        };
+        Ok((Some(density), Some(run), None))
+    }
+
+    /// A true airspeed (m/s): finite and > 0.
+    fn airspeed(&self, airspeed: f64) -> Checked<f64> {
+        let airspeed = self.finite("flight.airspeed", airspeed)?;
+        if !(airspeed > 0.0) {
+            return Err(self.error(
+                "flight.airspeed",
+                format!("must be > 0 (m/s, true airspeed), got {airspeed}"),
+            ));
+        }
+        Ok(airspeed)
     }
 
     /// `[log]`: the wing frame rate must be finite, > 0 and at most one frame per time step.

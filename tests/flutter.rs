@@ -157,11 +157,11 @@ fn low_airspeed_tends_to_the_in_vacuo_structure() {
 #[test]
 fn pk_root_solves_the_flutter_determinant() {
     let s = section();
-    let setup = s.run.as_ref().unwrap();
+    let plant = s.plant.as_ref().unwrap();
     let table = gaf::sweep(&s.model, &s.rfa.k_samples(), false);
-    let model = PkModel::new(&s, setup, &table).unwrap();
+    let model = PkModel::new(&s, plant, s.air_density.unwrap(), &table).unwrap();
     let u = 60.0;
-    let (w, _) = flutter::in_vacuo(&setup.structure.mass, &setup.structure.stiffness).unwrap();
+    let (w, _) = flutter::in_vacuo(&plant.structure.mass, &plant.structure.stiffness).unwrap();
     for &w0 in &w {
         let root = model.root(u, Complex64::new(0.0, w0));
         assert!(root.converged);
@@ -362,4 +362,78 @@ fn goland_coarse_mesh_both_methods_agree() {
     assert!(relative(e.frequency, p.frequency) < 0.02, "{e:?} vs {p:?}");
     assert!(relative(p.airspeed, 166.3) < 0.01, "{p:?}");
     assert!(relative(p.frequency, 70.76) < 0.01, "{p:?}");
+}
+
+/// `doublet flutter` needs the structure, `[flight] density` and `[flutter]`, not the run's
+/// airspeed or `[simulation]`: the same section without them flutters at the same speed,
+/// and `doublet run` on it names what it lacks. A file that asks for a run ([gust] here)
+/// still needs both at parse time.
+#[test]
+fn flutter_needs_no_simulation_nor_airspeed() {
+    let without = SECTION
+        .replace("airspeed = 50.0\n", "")
+        .replace("[simulation]\nduration = 0.1\ntime_step = 0.001\n", "");
+    assert!(!without.contains("airspeed = ") && !without.contains("[simulation]"));
+    let s = parse(&format!("{without}{FLUTTER}")).unwrap();
+    assert!(s.run.is_none() && s.plant.is_some());
+    let r = flutter::analyse(&s, None, false).unwrap();
+    let full = flutter::analyse(&section(), None, false).unwrap();
+    assert_eq!(r.flutter(), full.flutter());
+    assert!(r.flutter().is_some());
+    let err = s.run_setup("run").unwrap_err().to_string();
+    assert!(
+        err.contains("`flight.airspeed`")
+            && err.contains("[simulation]")
+            && err.contains("doublet run"),
+        "{err}"
+    );
+    let with_airspeed = parse(&format!(
+        "{}{FLUTTER}",
+        without.replace("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
+    ))
+    .unwrap();
+    let err = with_airspeed.run_setup("export").unwrap_err().to_string();
+    assert!(
+        err.contains("`simulation`") && err.contains("doublet export"),
+        "{err}"
+    );
+    // The CLI: flutter runs, run refuses with the key.
+    let dir = std::env::temp_dir().join(format!("doublet_flutter_only_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("flutter_only.toml");
+    std::fs::write(&file, format!("{without}{FLUTTER}")).unwrap();
+    let bin = env!("CARGO_BIN_EXE_doublet");
+    let flutter = Command::new(bin)
+        .args(["flutter", file.to_str().unwrap(), "--json", "--no-files"])
+        .output()
+        .unwrap();
+    assert!(
+        flutter.status.success(),
+        "{}",
+        String::from_utf8_lossy(&flutter.stderr)
+    );
+    let run = Command::new(bin)
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            dir.join("run").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success() && stderr.contains("`flight.airspeed`"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    // A [gust] asks for a run: without [simulation] the file is refused.
+    let err = parse(&format!(
+        "{}[gust]\nkind = \"sharp_edged\"\namplitude = 1.0\n",
+        without.replace("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
+    ))
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(err.contains("`simulation`"), "{err}");
 }

@@ -136,8 +136,8 @@ fn goland_beam_mirrored_equals_two_surfaces() {
         })
         .collect();
     let b = explicit.semichord;
-    let setup = explicit.run.as_mut().unwrap();
-    for shape in &mut setup.structure.shapes {
+    let plant = explicit.plant.as_mut().unwrap();
+    for shape in &mut plant.structure.shapes {
         let ModeShape::Tabulated {
             h_upwash,
             slope_upwash,
@@ -153,12 +153,12 @@ fn goland_beam_mirrored_equals_two_surfaces() {
             }
         }
     }
-    for (j, shape) in setup.structure.shapes.iter().enumerate() {
+    for (j, shape) in plant.structure.shapes.iter().enumerate() {
         explicit.model.modes[j].kind = aero_mode(shape, b).0;
     }
-    setup.structure.mass *= 2.0;
-    setup.structure.stiffness *= 2.0;
-    setup.structure.damping *= 2.0;
+    plant.structure.mass *= 2.0;
+    plant.structure.stiffness *= 2.0;
+    plant.structure.damping *= 2.0;
 
     assert_same_flutter(&mirrored, &explicit);
     assert_same_half_wing_loads(&mirrored, &explicit);
@@ -184,10 +184,10 @@ fn section_on_a_mirrored_wing_equals_two_surfaces() {
          tip_le = [0.0, 0.0]\ntip_chord = 0.4064\nnchord = 4\nnspan = 20\n\n[[control_surface]]",
     );
     let mut explicit = parse(&two, "section_two_surfaces.toml");
-    let setup = explicit.run.as_mut().unwrap();
-    setup.structure.mass *= 2.0;
-    setup.structure.stiffness *= 2.0;
-    setup.structure.damping *= 2.0;
+    let plant = explicit.plant.as_mut().unwrap();
+    plant.structure.mass *= 2.0;
+    plant.structure.stiffness *= 2.0;
+    plant.structure.damping *= 2.0;
 
     assert_same_flutter(&mirrored, &explicit);
     assert_same_half_wing_loads(&mirrored, &explicit);

@@ -310,20 +310,20 @@ fn a_stopped_run_still_writes_complete_files() {
 fn zero_order_hold_is_the_limit_of_rk4() {
     let text = with_damping(scenario(GUST), 0.02);
     let s = parse(&text, Path::new("case.toml")).unwrap();
-    let setup = s.run.as_ref().unwrap();
+    let (plant, setup) = s.run_setup("run").unwrap();
     let (model, _) = build_model(&s, false).unwrap();
     let dt = setup.time_step;
     let zoh = zero_order_hold(&model.a, &model.b, dt);
     let steps = 400;
     let mut x = DVector::<f64>::zeros(model.states.len());
     for k in 0..steps {
-        x = zoh.step(&x, &inputs_at(setup, k as f64 * dt));
+        x = zoh.step(&x, &inputs_at(plant, setup, k as f64 * dt));
     }
     let mut errors = Vec::new();
     for sub in [2usize, 4, 8] {
         let mut y = DVector::<f64>::zeros(model.states.len());
         for k in 0..steps {
-            let u = inputs_at(setup, k as f64 * dt);
+            let u = inputs_at(plant, setup, k as f64 * dt);
             for _ in 0..sub {
                 y = rk4_step(&model.a, &model.b, &y, &u, dt / sub as f64);
             }
@@ -468,12 +468,17 @@ fn bad_input_is_named() {
             "`actuator[0].order`",
             "1 or 2",
         ),
-        (with_damping(scenario(""), 0.02), "`simulation`", "missing"),
     ];
     for (text, key, words) in cases {
         let message = error_of(&text);
         assert!(message.contains("case.toml"), "file not named: {message}");
         assert!(message.contains(key), "{key} not named: {message}");
+        assert!(message.contains(words), "`{words}` missing: {message}");
+    }
+    // Without [simulation] the file is a fit / flutter case; `doublet run` names the table.
+    let s = parse(&with_damping(scenario(""), 0.02), Path::new("case.toml")).unwrap();
+    let message = s.run_setup("run").unwrap_err().to_string();
+    for words in ["case.toml", "`simulation`", "missing", "doublet run"] {
         assert!(message.contains(words), "`{words}` missing: {message}");
     }
     // A run table without a structure.
@@ -515,11 +520,11 @@ fn the_cli_rejects_a_bad_scenario() {
 #[test]
 fn the_state_space_matches_the_fitted_frequency_response() {
     let s = parse(&with_damping(scenario(GUST), 0.02), Path::new("case.toml")).unwrap();
-    let setup = s.run.as_ref().unwrap();
+    let (plant, setup) = s.run_setup("run").unwrap();
     let (model, fit) = build_model(&s, false).unwrap();
     let (b, u): (f64, f64) = (0.2032, setup.flight.airspeed);
     let qb3 = setup.flight.dynamic_pressure() * b.powi(3);
-    let st = &setup.structure;
+    let st = &plant.structure;
     let t = [1.0 / b, 1.0];
     let command = model
         .inputs

@@ -174,8 +174,9 @@ fn gust_response_of_the_state_space_matches_the_inverse_fft_of_the_dpm_solution(
     let u = setup.flight.airspeed;
     let q_dyn = setup.flight.dynamic_pressure();
     let qb3 = q_dyn * b.powi(3);
-    let st = &setup.structure;
-    let t = &setup.scales;
+    let plant = s.plant.as_ref().unwrap();
+    let st = &plant.structure;
+    let t = &plant.scales;
 
     // ---- time route --------------------------------------------------------------------
     let clock = Instant::now();

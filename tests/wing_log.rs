@@ -129,7 +129,7 @@ fn held_flap_settles_on_the_steady_dpm_pressures() {
     // added, ξ_s = scale_s q_s, so what remains is the fit's exactness at k = 0.
     let xi: Vec<f64> = ["plunge", "pitch"]
         .iter()
-        .zip(&setup.scales)
+        .zip(&s.plant.as_ref().unwrap().scales)
         .map(|(name, scale)| scale * result.states[last.step][index(name)])
         .collect();
     let expected: Vec<f64> = (0..s.model.mesh.elements.len())
@@ -165,7 +165,7 @@ fn drawn_deflection_follows_the_structural_states() {
     let states = &result.model.states;
     let index = |name: &str| states.iter().position(|x| x.name == name).unwrap();
     let (ip, ia) = (index("plunge"), index("pitch"));
-    let setup = s.run.as_ref().unwrap();
+    let plant = s.plant.as_ref().unwrap();
     let b = s.semichord;
     let mut max_z = 0.0f64;
     let mut worst = 0.0f64;
@@ -178,7 +178,7 @@ fn drawn_deflection_follows_the_structural_states() {
             let element = &s.model.mesh.elements[e];
             let corner = element.corners[v % 4];
             let mut z = 0.0;
-            for (c, scale) in setup.scales.iter().enumerate() {
+            for (c, scale) in plant.scales.iter().enumerate() {
                 let h = s.model.modes[c]
                     .displacement_at(&s.model.mesh, &s.model.control_surfaces, e, corner)
                     .unwrap();

@@ -25,7 +25,6 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::bail;
 use nalgebra::DMatrix;
 use serde_json::Value;
 
@@ -176,13 +175,8 @@ impl Export {
         method: Option<Method>,
         progress: bool,
     ) -> anyhow::Result<Export> {
-        if scenario.run.is_none() {
-            bail!(
-                "{}: `structure`: missing: `doublet export` needs a [structure] table (with \
-                 [flight] and [simulation]) to build the state space",
-                scenario.file.display()
-            );
-        }
+        // The state space at the run's flight condition, with its time step.
+        scenario.run_setup("export")?;
         let (model, fit) = crate::run::build_model(scenario, progress)?;
         Export::from_model(scenario, model, fit, method)
     }

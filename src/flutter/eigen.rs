@@ -14,26 +14,29 @@ use num_complex::Complex64;
 
 use super::{Branch, Crossing, MethodResult, bisect, damping_of, substeps};
 use crate::rfa::Fit;
-use crate::scenario::{RunSetup, Scenario};
+use crate::scenario::{Plant, Scenario};
 use crate::statespace::{self, Flight};
 
 /// The eigenvalues of A at airspeed u (1/s).
 pub fn roots_at(
     scenario: &Scenario,
-    setup: &RunSetup,
+    plant: &Plant,
+    density: f64,
     fit: &Fit,
     u: f64,
 ) -> Result<Vec<Complex64>, String> {
+    // The altitude only sets the CS-25 gust velocity and the logs; A does not depend on it.
     let flight = Flight {
         airspeed: u,
-        ..setup.flight
+        density,
+        altitude: 0.0,
     };
     let model = statespace::assemble(
-        &setup.structure,
-        &setup.actuators,
+        &plant.structure,
+        &plant.actuators,
         fit,
         scenario.semichord,
-        &setup.scales,
+        &plant.scales,
         &flight,
     )?;
     Ok(model.a.complex_eigenvalues().iter().copied().collect())
@@ -115,13 +118,14 @@ fn advance(
 /// Tracks the structural branches over the airspeeds and finds the crossings.
 pub fn solve(
     scenario: &Scenario,
-    setup: &RunSetup,
+    plant: &Plant,
+    density: f64,
     fit: &Fit,
     airspeeds: &[f64],
     in_vacuo: &[f64],
 ) -> Result<MethodResult, String> {
-    let solve = |u: f64| roots_at(scenario, setup, fit, u);
-    track_branches(&solve, airspeeds, in_vacuo, &setup.structure.names)
+    let solve = |u: f64| roots_at(scenario, plant, density, fit, u);
+    track_branches(&solve, airspeeds, in_vacuo, &plant.structure.names)
 }
 
 /// The tracking and bisection of [`solve`], for any root solver (also used by [`super::pk`]'s

@@ -183,7 +183,7 @@ pub fn analyse(
     progress: bool,
 ) -> anyhow::Result<FlutterResult> {
     let file = scenario.file.display();
-    let Some(setup) = &scenario.run else {
+    let (Some(plant), Some(density)) = (&scenario.plant, scenario.air_density) else {
         anyhow::bail!(
             "{file}: `structure`: missing: `doublet flutter` needs a [structure] table and [flight] (density)"
         );
@@ -196,14 +196,14 @@ pub fn analyse(
     if settings.airspeeds.is_empty() || settings.airspeeds.iter().any(|u| u.is_nan() || *u <= 0.0) {
         anyhow::bail!("{file}: `flutter.airspeeds`: give airspeeds > 0 (m/s TAS)");
     }
-    let (in_vacuo, _) = in_vacuo(&setup.structure.mass, &setup.structure.stiffness)
+    let (in_vacuo, _) = in_vacuo(&plant.structure.mass, &plant.structure.stiffness)
         .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
     let mut result = FlutterResult {
         settings: settings.clone(),
-        density: setup.flight.density,
+        density,
         mach: scenario.model.mach,
         in_vacuo: in_vacuo.clone(),
-        names: setup.structure.names.clone(),
+        names: plant.structure.names.clone(),
         eigen: None,
         pk: None,
         fit_error: None,
@@ -229,8 +229,15 @@ pub fn analyse(
         result.fit_error = Some((fit.overall.max_rel, fit.overall.rms_rel));
         result.lags = fit.lags.clone();
         result.warnings.extend(fit.warnings.iter().cloned());
-        let r = eigen::solve(scenario, setup, &fit, &settings.airspeeds, &in_vacuo)
-            .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        let r = eigen::solve(
+            scenario,
+            plant,
+            density,
+            &fit,
+            &settings.airspeeds,
+            &in_vacuo,
+        )
+        .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         result.eigen = Some(r);
     }
     if settings.method.pk() {
@@ -246,7 +253,7 @@ pub fn analyse(
                 t
             }
         };
-        let model = pk::PkModel::new(scenario, setup, &table)
+        let model = pk::PkModel::new(scenario, plant, density, &table)
             .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         result.pk_k = pk_k;
         result.pk = Some(model.solve(&settings.airspeeds, &in_vacuo));

@@ -27,7 +27,7 @@ use num_complex::Complex64;
 
 use super::{Branch, Crossing, MethodResult, bisect, damping_of, substeps};
 use crate::aero::gaf::GafTable;
-use crate::scenario::{RunSetup, Scenario};
+use crate::scenario::{Plant, Scenario};
 
 /// The p-k system of one scenario.
 #[derive(Debug, Clone)]
@@ -59,8 +59,13 @@ pub struct PkRoot {
 }
 
 impl PkModel {
-    pub fn new(scenario: &Scenario, setup: &RunSetup, table: &GafTable) -> Result<PkModel, String> {
-        let s = &setup.structure;
+    pub fn new(
+        scenario: &Scenario,
+        plant: &Plant,
+        density: f64,
+        table: &GafTable,
+    ) -> Result<PkModel, String> {
+        let s = &plant.structure;
         let n = s.len();
         let mut order: Vec<usize> = (0..table.samples.len()).collect();
         order.sort_by(|a, b| table.samples[*a].k.total_cmp(&table.samples[*b].k));
@@ -86,11 +91,11 @@ impl PkModel {
         Ok(PkModel {
             n,
             semichord: scenario.semichord,
-            density: setup.flight.density,
+            density,
             mass: s.mass.clone(),
             damping: s.damping.clone(),
             stiffness: s.stiffness.clone(),
-            scales: setup.scales.clone(),
+            scales: plant.scales.clone(),
             names: s.names.clone(),
             k,
             q,

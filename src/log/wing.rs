@@ -75,7 +75,7 @@ pub fn frame_steps(n_steps: usize, time_step: f64, rate: f64) -> Vec<usize> {
 /// The wing frames of a run, or `None` when the scenario logs no wing (`[log] wing = false`,
 /// or no pressure fit).
 pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<WingFrames>> {
-    let Some(setup) = &scenario.run else {
+    let (Some(plant), Some(setup)) = (&scenario.plant, &scenario.run) else {
         return Ok(None);
     };
     if !setup.log.wing {
@@ -110,11 +110,11 @@ pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<
     // surface.
     let states = &result.model.states;
     let mut xi: Vec<(usize, usize, f64)> = Vec::new();
-    for (s, scale) in setup.scales.iter().enumerate() {
+    for (s, scale) in plant.scales.iter().enumerate() {
         xi.push((s, s, *scale));
     }
-    let n = setup.scales.len();
-    for (i, a) in setup.actuators.iter().enumerate() {
+    let n = plant.scales.len();
+    for (i, a) in plant.actuators.iter().enumerate() {
         let name = format!("{}.deflection", a.surface);
         let index = states
             .iter()
