@@ -24,3 +24,4 @@ pub mod sim;
 pub mod statespace;
 pub mod structure;
 pub mod sweep;
+pub mod units;

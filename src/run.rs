@@ -52,7 +52,7 @@ pub fn isa_speed_of_sound(altitude: f64) -> f64 {
 /// Set by the Ctrl-C handler; the time loop checks it every step.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-/// The input vector u(t) of the state space: gust w, w', w'' (m/s, m/s², m/s³) then one
+/// The input vector u(t) of the state space: gust w, w', w'' (m/s, m/s², m/s³ in SI) then one
 /// command (rad) per actuator. The gust reaches x = 0 at `gust_start_time`, its penetration
 /// is s = U (t - t0), so w' = U dw/ds and w'' = U² d²w/ds² (exact derivatives of the shape).
 ///
@@ -167,6 +167,7 @@ pub fn model_from_fit(scenario: &Scenario, fit: &rfa::Fit) -> anyhow::Result<Sta
         scenario.semichord,
         &plant.scales,
         &setup.flight,
+        scenario.units,
     )
     .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.file.display()))?;
     let u = setup.flight.airspeed;
@@ -212,12 +213,18 @@ pub fn simulate_with_fit(
     let (plant, setup) = scenario.run_setup("run")?;
     let mut warnings = fit.warnings.clone();
     // The aerodynamics use flow.mach; the airspeed and altitude imply their own Mach number.
-    let implied = setup.flight.airspeed / isa_speed_of_sound(setup.flight.altitude);
+    // ISA is in SI: the airspeed and altitude are taken to metres.
+    let metre = scenario.units.metre();
+    let implied = setup.flight.airspeed * metre / isa_speed_of_sound(setup.flight.altitude * metre);
     if (implied - scenario.model.mach).abs() > 0.05 {
         warnings.push(format!(
-            "flow.mach = {} but flight.airspeed {} m/s at {} m (ISA) is M = {implied:.3}; the \
+            "flow.mach = {} but flight.airspeed {} {} at {} {} (ISA) is M = {implied:.3}; the \
              aerodynamics use flow.mach",
-            scenario.model.mach, setup.flight.airspeed, setup.flight.altitude
+            scenario.model.mach,
+            setup.flight.airspeed,
+            scenario.units.speed(),
+            setup.flight.altitude,
+            scenario.units.length()
         ));
     }
     let max_re = model.max_real_eigenvalue();
@@ -344,7 +351,8 @@ pub fn model_value(scenario: &Scenario, m: &StateSpace, fit: &rfa::Fit) -> Value
         "inputs": names(&m.inputs),
         "outputs": names(&m.outputs),
         "units": units,
-        "equations": "x' = A x + B u, y = C x + D u (SI); timeseries.csv holds u constant over each step",
+        "equations": "x' = A x + B u, y = C x + D u (in `unit_system`); timeseries.csv holds u constant over each step",
+        "unit_system": scenario.units.name(),
         "time_step": setup.map(|s| s.time_step),
         "semichord": scenario.semichord,
         "mach": scenario.model.mach,
@@ -399,6 +407,7 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
     json!({
         "scenario": scenario.name,
         "file": scenario.file.display().to_string(),
+        "unit_system": scenario.units.name(),
         "structure": scenario.plant.as_ref().map(|p| p.structure.kind.clone()),
         "flight": setup.map(|s| json!({
             "airspeed": s.flight.airspeed, "density": s.flight.density,

@@ -17,6 +17,7 @@ use crate::sim::gust::{Gust, GustInput};
 use crate::statespace::feedback::GainFile;
 use crate::statespace::{Actuator, ActuatorDynamics, Flight, GUST_COLUMN};
 use crate::structure::{self, StructuralModel};
+use crate::units::UnitSystem;
 
 /// The largest model accepted: the dense complex AIC of n elements takes 16 n² bytes
 /// (1.6 GB at this size), which is what a 24 GB machine handles comfortably.
@@ -102,7 +103,7 @@ pub struct ScenarioFile {
     pub flutter: Option<FlutterInput>,
 }
 
-/// `[flutter]`: the airspeeds (m/s TAS) and methods of `doublet flutter`.
+/// `[flutter]`: the airspeeds (TAS, in the scenario's units) and methods of `doublet flutter`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlutterInput {
@@ -160,7 +161,7 @@ pub struct ActuatorInput {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlightInput {
-    /// U, m/s TAS; needed by `doublet run` and `export`, not by `flutter` (its own airspeeds).
+    /// U, TAS; needed by `doublet run` and `export`, not by `flutter` (its own airspeeds).
     pub airspeed: Option<f64>,
     /// ρ, kg/m³.
     pub density: f64,
@@ -185,6 +186,9 @@ pub struct SimulationInput {
 pub struct ReferenceInput {
     /// b: lengths are divided by it and k = ω b / U.
     pub semichord: f64,
+    /// The consistent unit system of every dimensional value ([`UnitSystem::NAMES`]);
+    /// default "SI".
+    pub units: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -291,6 +295,8 @@ pub struct EntryWeightInput {
 pub struct Scenario {
     pub name: String,
     pub file: PathBuf,
+    /// `[reference] units`: every dimensional input and output is in it.
+    pub units: UnitSystem,
     pub semichord: f64,
     pub model: AeroModel,
     pub reduced_frequencies: Vec<f64>,
@@ -377,11 +383,25 @@ pub fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
         file: path.to_path_buf(),
         message: e.to_string().trim_end().to_string(),
     })?;
-    Validator { file: path }.scenario(input)
+    let units = match &input.reference.units {
+        None => UnitSystem::default(),
+        Some(name) => UnitSystem::from_name(name).ok_or_else(|| ScenarioError::Invalid {
+            file: path.to_path_buf(),
+            key: "reference.units".into(),
+            message: format!(
+                "unknown unit system `{name}`; allowed: {} (consistent: force = mass x \
+                 length / s^2)",
+                UnitSystem::NAMES.join(", ")
+            ),
+        })?,
+    };
+    Validator { file: path, units }.scenario(input)
 }
 
 struct Validator<'a> {
     file: &'a Path,
+    /// `[reference] units`, for the units named in messages.
+    units: UnitSystem,
 }
 
 type Checked<T> = Result<T, ScenarioError>;
@@ -541,6 +561,7 @@ impl Validator<'_> {
                 &mesh,
                 b,
                 self.file.parent().unwrap_or(Path::new(".")),
+                self.units,
             )
             .map_err(|e| self.error(e.key, e.message))?;
             let actuators = self.actuators(&input.actuator, &control_surfaces)?;
@@ -650,6 +671,7 @@ impl Validator<'_> {
         Ok(Scenario {
             name,
             file: self.file.to_path_buf(),
+            units: self.units,
             semichord: b,
             reduced_frequencies,
             model,
@@ -750,15 +772,19 @@ impl Validator<'_> {
         let Some(f) = &input.flight else {
             return Err(self.error(
                 "flight",
-                "missing: a [structure] needs [flight] with density (kg/m^3) and, for `doublet \
-                 run`, airspeed (m/s TAS)",
+                format!(
+                    "missing: a [structure] needs [flight] with density ({}) and, for `doublet \
+                     run`, airspeed ({} TAS)",
+                    self.units.density(),
+                    self.units.speed()
+                ),
             ));
         };
         let density = self.finite("flight.density", f.density)?;
         if !(density > 0.0) {
             return Err(self.error(
                 "flight.density",
-                format!("must be > 0 (kg/m^3), got {density}"),
+                format!("must be > 0 ({}), got {density}", self.units.density()),
             ));
         }
         let asks_for_run = input.simulation.is_some()
@@ -779,9 +805,11 @@ impl Validator<'_> {
                 Some(_) => missing,
                 None => (
                     "flight.airspeed".to_string(),
-                    "missing: the true airspeed (m/s TAS) of the run, and [simulation] with \
-                     duration and time_step (s)"
-                        .to_string(),
+                    format!(
+                        "missing: the true airspeed ({} TAS) of the run, and [simulation] with \
+                         duration and time_step (s)",
+                        self.units.speed()
+                    ),
                 ),
             };
             return Ok((Some(density), None, Some(missing)));
@@ -789,7 +817,10 @@ impl Validator<'_> {
         let Some(airspeed) = f.airspeed else {
             return Err(self.error(
                 "flight.airspeed",
-                "missing: a run needs the true airspeed (m/s TAS)",
+                format!(
+                    "missing: a run needs the true airspeed ({} TAS)",
+                    self.units.speed()
+                ),
             ));
         };
         let airspeed = self.airspeed(airspeed)?;
@@ -841,7 +872,7 @@ impl Validator<'_> {
                     g.altitude = Some(altitude);
                 }
                 let gust = g
-                    .validate(self.file, "gust")
+                    .validate_in(self.file, "gust", self.units.metre())
                     .map_err(|e| self.error(e.key, e.message))?;
                 Some(gust)
             }
@@ -875,13 +906,16 @@ impl Validator<'_> {
         Ok((Some(density), Some(run), None))
     }
 
-    /// A true airspeed (m/s): finite and > 0.
+    /// A true airspeed: finite and > 0.
     fn airspeed(&self, airspeed: f64) -> Checked<f64> {
         let airspeed = self.finite("flight.airspeed", airspeed)?;
         if !(airspeed > 0.0) {
             return Err(self.error(
                 "flight.airspeed",
-                format!("must be > 0 (m/s, true airspeed), got {airspeed}"),
+                format!(
+                    "must be > 0 ({}, true airspeed), got {airspeed}",
+                    self.units.speed()
+                ),
             ));
         }
         Ok(airspeed)
@@ -1303,7 +1337,11 @@ impl Validator<'_> {
                 if v.len() < 2 {
                     return Err(self.error(
                         "flutter.airspeeds",
-                        format!("give at least 2 airspeeds (m/s TAS), got {}", v.len()),
+                        format!(
+                            "give at least 2 airspeeds ({} TAS), got {}",
+                            self.units.speed(),
+                            v.len()
+                        ),
                     ));
                 }
                 v.clone()
@@ -1312,7 +1350,11 @@ impl Validator<'_> {
                 let [lo, hi] = r[..] else {
                     return Err(self.error(
                         "flutter.airspeed_range",
-                        format!("must be [lo, hi] (m/s TAS), got {} numbers", r.len()),
+                        format!(
+                            "must be [lo, hi] ({} TAS), got {} numbers",
+                            self.units.speed(),
+                            r.len()
+                        ),
                     ));
                 };
                 let n = n.unwrap_or(41);
@@ -1344,7 +1386,7 @@ impl Validator<'_> {
             (None, None, None) => {
                 return Err(self.error(
                     "flutter.airspeeds",
-                    "missing: give airspeeds = [..] or airspeed_range = [lo, hi] (m/s TAS)",
+                    "missing: give airspeeds = [..] or airspeed_range = [lo, hi] (true airspeeds)",
                 ));
             }
         };
@@ -1362,7 +1404,13 @@ impl Validator<'_> {
         for (i, &u) in airspeeds.iter().enumerate() {
             self.finite(key, u)?;
             if !(u > 0.0) {
-                return Err(self.error(key, format!("airspeeds must be > 0 (m/s TAS), got {u}")));
+                return Err(self.error(
+                    key,
+                    format!(
+                        "airspeeds must be > 0 ({} TAS), got {u}",
+                        self.units.speed()
+                    ),
+                ));
             }
             if i > 0 && !(u > airspeeds[i - 1]) {
                 return Err(self.error(

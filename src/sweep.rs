@@ -45,14 +45,15 @@ use crate::rfa;
 use crate::run;
 use crate::scenario::{self, Scenario};
 use crate::sim::gust::{MAX_GRADIENT, MIN_GRADIENT};
+use crate::units::UnitSystem;
 
 /// The parameters a sweep may vary, with what each value must be.
 pub const PARAMETERS: [(&str, &str); 4] = [
     (
         "gust.gradient",
-        "the gust gradient H in m, in [9, 107] (CS 25.341(a)(3)); needs [gust] kind = \"one_minus_cosine\"",
+        "the gust gradient H, in [9, 107] m (CS 25.341(a)(3)) in the file's length unit; needs [gust] kind = \"one_minus_cosine\"",
     ),
-    ("flight.airspeed", "the true airspeed in m/s, > 0"),
+    ("flight.airspeed", "the true airspeed (m/s in SI), > 0"),
     (
         "flow.mach",
         "the Mach number of the aerodynamics, in [0, 1)",
@@ -298,13 +299,25 @@ fn sine_commands(table: &toml::Table) -> usize {
         .unwrap_or(0)
 }
 
+/// One length unit of the scenario table in metres (`[reference] units`; an unknown name is
+/// reported by the scenario's own check, SI meanwhile).
+fn metre_of(table: &toml::Table) -> f64 {
+    sub(table, "reference")
+        .and_then(|r| r.get("units"))
+        .and_then(|u| u.as_str())
+        .and_then(UnitSystem::from_name)
+        .unwrap_or_default()
+        .metre()
+}
+
 /// A value's range, by parameter (see [`PARAMETERS`]).
 fn check_value(table: &toml::Table, parameter: &str, value: f64) -> Result<(), String> {
     if !value.is_finite() {
         return Err(format!("must be a finite number, got {value}"));
     }
     let ok = match parameter {
-        "gust.gradient" => (MIN_GRADIENT..=MAX_GRADIENT).contains(&value),
+        // The CS-25 range is in metres: the value is in the file's length unit.
+        "gust.gradient" => (MIN_GRADIENT..=MAX_GRADIENT).contains(&(value * metre_of(table))),
         "flight.airspeed" => value > 0.0,
         "flow.mach" => (0.0..1.0).contains(&value),
         "command.frequency_hz" => {

@@ -38,6 +38,7 @@ pub fn roots_at(
         scenario.semichord,
         &plant.scales,
         &flight,
+        scenario.units,
     )?;
     Ok(model.a.complex_eigenvalues().iter().copied().collect())
 }

@@ -61,8 +61,10 @@ pub fn to_json(scenario: &Scenario, r: &FlutterResult) -> Value {
         "method": r.settings.method.name(),
         "reported_method": if r.pk.is_some() { "pk" } else { "eigen" },
         "scenario": scenario.name,
-        "units": {"flutter_speed": "m/s TAS", "flutter_frequency": "rad/s",
-                  "damping": "g = 2 Re(p)/Im(p), > 0 unstable", "frequency": "rad/s"},
+        "units": {"flutter_speed": format!("{} TAS", scenario.units.speed()),
+                  "flutter_frequency": "rad/s",
+                  "damping": "g = 2 Re(p)/Im(p), > 0 unstable", "frequency": "rad/s",
+                  "density": scenario.units.density(), "system": scenario.units.name()},
         "density": r.density,
         "mach": r.mach,
         "semichord": scenario.semichord,
@@ -92,10 +94,11 @@ pub fn table(scenario: &Scenario, r: &FlutterResult) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{}: flutter ({}), rho = {} kg/m^3, M = {}; in vacuo: {} rad/s",
+        "{}: flutter ({}), rho = {} {}, M = {}; in vacuo: {} rad/s",
         scenario.name,
         r.settings.method.name(),
         r.density,
+        scenario.units.density(),
         r.mach,
         r.in_vacuo
             .iter()
@@ -108,7 +111,11 @@ pub fn table(scenario: &Scenario, r: &FlutterResult) -> String {
         let _ = writeln!(
             s,
             "  {:>10}  {:>11}  {:>11}  {:>11}  {:>11}",
-            "U (m/s)", "g eigen", "w eigen", "g pk", "w pk"
+            format!("U ({})", scenario.units.speed()),
+            "g eigen",
+            "w eigen",
+            "g pk",
+            "w pk"
         );
         for (i, u) in r.settings.airspeeds.iter().enumerate() {
             let cell = |m: &Option<MethodResult>, damping: bool| -> String {
@@ -139,8 +146,9 @@ pub fn table(scenario: &Scenario, r: &FlutterResult) -> String {
                 Some(c) => {
                     let _ = writeln!(
                         s,
-                        "{label}: flutter at {:.3} m/s, {:.3} rad/s ({:.3} Hz), mode {}",
+                        "{label}: flutter at {:.3} {}, {:.3} rad/s ({:.3} Hz), mode {}",
                         c.airspeed,
+                        scenario.units.speed(),
                         c.frequency,
                         c.frequency / (2.0 * std::f64::consts::PI),
                         c.mode
@@ -181,9 +189,10 @@ fn write_plots(dir: &Path, scenario: &Scenario, r: &FlutterResult) -> anyhow::Re
                 });
             }
         }
+        let x_label = format!("airspeed ({} TAS)", scenario.units.speed());
         let figure = Figure {
             title: format!("{}: {}", scenario.name, if damping { "V-g" } else { "V-f" }),
-            x_label: "airspeed (m/s TAS)",
+            x_label: &x_label,
             y_label,
             series,
         };

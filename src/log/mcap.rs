@@ -415,10 +415,18 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         settings.insert("gust_start_time".into(), s.gust_start_time.to_string());
     }
     flight.insert("mach".into(), scenario.model.mach.to_string());
+    let u = scenario.units;
     flight.insert(
         "units".into(),
-        "airspeed m/s TAS, density kg/m^3, altitude m, dynamic_pressure Pa".into(),
+        format!(
+            "airspeed {} TAS, density {}, altitude {}, dynamic_pressure {}",
+            u.speed(),
+            u.density(),
+            u.length(),
+            u.pressure()
+        ),
     );
+    flight.insert("unit_system".into(), u.name().into());
     settings.insert("scenario".into(), scenario.name.clone());
     settings.insert("samples".into(), result.times.len().to_string());
     settings.insert(

@@ -276,12 +276,18 @@ fn info_text(scenario: &Scenario, result: &RunResult) -> String {
     s += &format!("- scenario file: `{}`\n", scenario.file.display());
     s += &format!("- Mach {}\n", scenario.model.mach);
     if let Some(r) = &scenario.run {
+        let u = scenario.units;
         s += &format!(
-            "- airspeed {} m/s, density {} kg/m^3, altitude {} m, dynamic pressure {} Pa\n",
+            "- airspeed {} {}, density {} {}, altitude {} {}, dynamic pressure {} {} ({} units)\n",
             r.flight.airspeed,
+            u.speed(),
             r.flight.density,
+            u.density(),
             r.flight.altitude,
-            r.flight.dynamic_pressure()
+            u.length(),
+            r.flight.dynamic_pressure(),
+            u.pressure(),
+            u.name()
         );
         s += &format!(
             "- time step {} s, duration {} s, gust start {} s\n",

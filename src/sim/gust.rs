@@ -326,6 +326,40 @@ pub enum Gust {
     },
 }
 
+impl Gust {
+    /// The gust with every length and velocity times `factor` (a change of length unit).
+    pub fn scaled(self, factor: f64) -> Gust {
+        match self {
+            Gust::OneMinusCosine(d) => Gust::OneMinusCosine(DiscreteGust {
+                gradient: d.gradient * factor,
+                amplitude: d.amplitude * factor,
+            }),
+            Gust::SharpEdged(e) => Gust::SharpEdged(SharpEdged {
+                amplitude: e.amplitude * factor,
+                ramp: e.ramp.map(|r| r * factor),
+            }),
+            Gust::VonKarman {
+                intensity,
+                scale,
+                seed,
+            } => Gust::VonKarman {
+                intensity: intensity * factor,
+                scale: scale * factor,
+                seed,
+            },
+            Gust::Dryden {
+                intensity,
+                scale,
+                seed,
+            } => Gust::Dryden {
+                intensity: intensity * factor,
+                scale: scale * factor,
+                seed,
+            },
+        }
+    }
+}
+
 /// A gust input error, naming the file, the key and what is allowed (the same form as
 /// `ScenarioError::Invalid`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -381,6 +415,28 @@ impl GustInput {
 
     /// Checks the keys and values and returns the gust. `file` and `key` (the table's path,
     /// e.g. "gust") go into the error, which names the offending key as `key.name`.
+    /// [`Self::validate`] for a scenario whose lengths are in units of `metre` metres
+    /// ([`crate::units::UnitSystem::metre`]): the input is taken to SI, where the CS-25 rules
+    /// and limits are written, and the gust comes back in the scenario's units (messages name
+    /// the SI values).
+    pub fn validate_in(&self, file: &Path, key: &str, metre: f64) -> Result<Gust, GustError> {
+        if metre == 1.0 {
+            return self.validate(file, key);
+        }
+        let si = |v: Option<f64>| v.map(|v| v * metre);
+        let input = GustInput {
+            gradient: si(self.gradient),
+            amplitude: si(self.amplitude),
+            ramp: si(self.ramp),
+            altitude: si(self.altitude),
+            max_operating_altitude: si(self.max_operating_altitude),
+            intensity: si(self.intensity),
+            scale: si(self.scale),
+            ..self.clone()
+        };
+        Ok(input.validate(file, key)?.scaled(1.0 / metre))
+    }
+
     pub fn validate(&self, file: &Path, key: &str) -> Result<Gust, GustError> {
         let err = |name: &str, message: String| GustError {
             file: file.to_path_buf(),

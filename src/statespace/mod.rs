@@ -43,21 +43,22 @@ pub mod gust_filter;
 use nalgebra::DMatrix;
 
 use crate::rfa::Fit;
-use crate::structure::{G, StructuralModel};
+use crate::structure::StructuralModel;
+use crate::units::UnitSystem;
 
-/// The flight condition (SI, true airspeed).
+/// The flight condition (in the scenario's [`UnitSystem`], true airspeed).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Flight {
-    /// U, m/s TAS.
+    /// U, TAS (m/s in SI).
     pub airspeed: f64,
-    /// ρ, kg/m³.
+    /// ρ (kg/m³ in SI).
     pub density: f64,
-    /// m, for the gust rules.
+    /// For the gust rules and the ISA Mach check (m in SI).
     pub altitude: f64,
 }
 
 impl Flight {
-    /// q∞ = ½ ρ U², Pa.
+    /// q∞ = ½ ρ U² (Pa in SI).
     pub fn dynamic_pressure(&self) -> f64 {
         0.5 * self.density * self.airspeed * self.airspeed
     }
@@ -125,6 +126,7 @@ pub fn assemble(
     semichord: f64,
     scales: &[f64],
     flight: &Flight,
+    units: UnitSystem,
 ) -> Result<StateSpace, String> {
     let n = structure.len();
     let nc = actuators.len();
@@ -193,9 +195,9 @@ pub fn assemble(
     }
     let nx = states.len();
     let mut inputs = vec![
-        signal(GUST_INPUTS[0], "m/s"),
-        signal(GUST_INPUTS[1], "m/s^2"),
-        signal(GUST_INPUTS[2], "m/s^3"),
+        signal(GUST_INPUTS[0], units.speed()),
+        signal(GUST_INPUTS[1], units.acceleration()),
+        signal(GUST_INPUTS[2], format!("{}/s^3", units.length())),
     ];
     for a in actuators {
         inputs.push(signal(command_input(&a.surface), "rad"));
@@ -349,25 +351,28 @@ pub fn assemble(
         rows.push(coordinate_sum(&a.weights));
     }
     for p in &structure.points {
-        outputs.push(signal(format!("{}.deflection", p.name), "m"));
+        outputs.push(signal(format!("{}.deflection", p.name), units.length()));
         rows.push(coordinate_sum(&p.weights));
         let w = DMatrix::from_row_slice(1, n, &p.weights);
         let point_acc = &w * &acc;
-        outputs.push(signal(format!("{}.acceleration", p.name), "m/s^2"));
+        outputs.push(signal(
+            format!("{}.acceleration", p.name),
+            units.acceleration(),
+        ));
         rows.push(point_acc.clone());
         outputs.push(signal(format!("{}.load_factor", p.name), "g"));
-        rows.push(point_acc / G);
+        rows.push(point_acc / units.standard_gravity());
     }
     for r in n_mode_rows..samples.rows.len() {
         let name = &samples.rows[r];
         // L = q b² Q_lift (and the half wing's lift, `root_shear`); the moments are q b³ Q.
         let (scale, unit) = if name == "lift" || name == crate::aero::gaf::ROOT_SHEAR {
-            (1.0 / b, "N")
+            (1.0 / b, units.force().to_string())
         } else if name.starts_with("pressure.") {
             // Δp = q Δp̂ (the rows of [`crate::rfa::pressure`]).
-            (1.0 / b.powi(3), "Pa")
+            (1.0 / b.powi(3), units.pressure().to_string())
         } else {
-            (1.0, "N m")
+            (1.0, units.moment())
         };
         let row = (force(r) + force_acc(r) * &acc) * scale;
         outputs.push(signal(name.clone(), unit));

@@ -156,17 +156,18 @@ impl InputError {
 /// The structure kinds known; each has a submodule.
 pub const KINDS: [&str; 3] = ["section", "beam", "modal"];
 
-/// Builds the structural model of a `[structure]` table (b in m, mesh lengths over b);
-/// `scenario_dir` is where relative mode-file paths start.
+/// Builds the structural model of a `[structure]` table (b in the length unit of `units`, mesh
+/// lengths over b); `scenario_dir` is where relative mode-file paths start.
 pub fn build(
     input: &toml::Value,
     mesh: &Mesh,
     b: f64,
     scenario_dir: &std::path::Path,
+    units: crate::units::UnitSystem,
 ) -> Result<StructuralModel, InputError> {
     let kind = input.get("kind").and_then(toml::Value::as_str);
     let model = match kind {
-        Some("section") => section::build(input, mesh, b),
+        Some("section") => section::build(input, units),
         Some("beam") => beam::build(input, mesh, b),
         Some("modal") => modal::build(input, mesh, b, scenario_dir),
         Some(other) => Err(InputError::new(
@@ -222,6 +223,3 @@ pub fn aero_mode(shape: &ModeShape, b: f64) -> (ModeKind, f64) {
         ),
     }
 }
-
-/// Standard gravity (m/s²), for load factors.
-pub const G: f64 = 9.80665;

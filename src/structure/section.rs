@@ -24,7 +24,7 @@ use nalgebra::DMatrix;
 use serde::Deserialize;
 
 use super::{InputError, ModeShape, PointOutput, StructuralModel, parse_table};
-use crate::geometry::Mesh;
+use crate::units::UnitSystem;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -77,12 +77,17 @@ fn finite(key: &str, value: f64) -> Result<f64, InputError> {
     }
 }
 
-/// The section's model from its `[structure]` table (b in m; the mesh is not needed: the
-/// shapes are rigid).
-pub fn build(input: &toml::Value, _mesh: &Mesh, _b: f64) -> Result<StructuralModel, InputError> {
+/// The section's model from its `[structure]` table, in the scenario's `units` (the mesh is
+/// not needed: the shapes are rigid).
+pub fn build(input: &toml::Value, units: UnitSystem) -> Result<StructuralModel, InputError> {
     let s: SectionInput = parse_table(input)?;
-    let m = positive("mass", s.mass, "kg")?;
-    let inertia = positive("inertia", s.inertia, "kg m^2 about the elastic axis")?;
+    let (mass_unit, length) = (units.mass(), units.length());
+    let m = positive("mass", s.mass, mass_unit)?;
+    let inertia = positive(
+        "inertia",
+        s.inertia,
+        &format!("{mass_unit} {length}^2 about the elastic axis"),
+    )?;
     let x_ea = finite("elastic_axis_x", s.elastic_axis_x)?;
     let static_moment = match (s.cg_x, s.static_moment) {
         (Some(_), Some(_)) => {
@@ -99,8 +104,9 @@ pub fn build(input: &toml::Value, _mesh: &Mesh, _b: f64) -> Result<StructuralMod
         return Err(InputError::new(
             "structure.inertia",
             format!(
-                "the mass matrix is not positive definite: I_α = {inertia} kg m^2 must exceed \
-                 S_α²/m = {} kg m^2 (the inertia about the centre of mass must be positive)",
+                "the mass matrix is not positive definite: I_α = {inertia} {mass_unit} {length}^2 \
+                 must exceed S_α²/m = {} {mass_unit} {length}^2 (the inertia about the centre of \
+                 mass must be positive)",
                 static_moment * static_moment / m
             ),
         ));
@@ -114,7 +120,7 @@ pub fn build(input: &toml::Value, _mesh: &Mesh, _b: f64) -> Result<StructuralMod
     Ok(StructuralModel {
         kind: "section".into(),
         names: vec!["plunge".into(), "pitch".into()],
-        units: vec!["m".into(), "rad".into()],
+        units: vec![length.into(), "rad".into()],
         mass: DMatrix::from_row_slice(2, 2, &[m, -static_moment, -static_moment, inertia]),
         damping: DMatrix::from_row_slice(
             2,
@@ -146,8 +152,7 @@ mod tests {
             "kind = \"section\"\nmass = 2.0\ninertia = 0.5\nelastic_axis_x = 0.1\ncg_x = 0.2\n\
              plunge_frequency = 1.0\npitch_frequency = 2.0\n",
         );
-        let mesh = Mesh::new(Vec::new());
-        let s = build(&v, &mesh, 1.0).unwrap();
+        let s = build(&v, UnitSystem::Si).unwrap();
         let w = 2.0 * std::f64::consts::PI;
         assert!((s.stiffness[(0, 0)] - 2.0 * w * w).abs() < 1e-12);
         assert!((s.stiffness[(1, 1)] - 0.5 * 4.0 * w * w).abs() < 1e-12);
@@ -157,16 +162,18 @@ mod tests {
 
     #[test]
     fn missing_and_bad_keys_are_named() {
-        let mesh = Mesh::new(Vec::new());
-        let e = build(&table("kind = \"section\"\ninertia = 1.0\n"), &mesh, 1.0).unwrap_err();
+        let e = build(
+            &table("kind = \"section\"\ninertia = 1.0\n"),
+            UnitSystem::Si,
+        )
+        .unwrap_err();
         assert_eq!(e.key, "structure.mass", "{e:?}");
         let e = build(
             &table(
                 "kind = \"section\"\nmass = 1.0\ninertia = 1.0\nelastic_axis_x = 0.0\n\
                  plunge_frequency = -1.0\npitch_frequency = 2.0\n",
             ),
-            &mesh,
-            1.0,
+            UnitSystem::Si,
         )
         .unwrap_err();
         assert_eq!(e.key, "structure.plunge_frequency");

@@ -1,0 +1,184 @@
+//! `[reference] units`: the Goland wing written in SI and in in-lbf-s (inches, lbf s²/in,
+//! lbf) is the same aircraft: flutter speeds and frequencies, in-vacuo frequencies, and the
+//! peaks of a CS-25 gust response (the design velocity computed in SI either way) agree to
+//! 1e-9 after conversion, the load factor is the same number of g, and every label names the
+//! file's units.
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use doublet::flutter;
+use doublet::run;
+use doublet::scenario::{self, Scenario};
+
+/// 1 in in m and 1 lbf in N (exact by definition).
+const INCH: f64 = 0.0254;
+const LBF: f64 = 4.448_221_615_260_5;
+
+/// 1e-9: both files describe the same equations; the conversions are exact to round-off, and
+/// the flutter points are found by bisection to far below this.
+const SAME: f64 = 1e-9;
+
+/// The Goland wing (scenarios/goland_flutter.toml on a 6 x 20 mesh) with every length
+/// divided by `l` metres, every mass by `m` kg and every force by `f` N.
+fn goland(units: &str, l: f64, m: f64, f: f64) -> String {
+    let area = l * l;
+    format!(
+        r#"
+[reference]
+semichord = {b}
+units = "{units}"
+[flow]
+mach = 0.0
+[[surface]]
+name = "wing"
+root_le = [0.0, 0.0]
+root_chord = {c}
+tip_le = [0.0, {s}]
+tip_chord = {c}
+nchord = 6
+nspan = 20
+mirror = true
+[aero]
+k = [0.0]
+moment_axis_x = {xea}
+[rfa]
+k = [0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.85, 1.0, 1.25, 1.5, 2.0]
+n_lags = 6
+[structure]
+kind = "beam"
+surface = "wing"
+elastic_axis_chord_fraction = 0.33
+cg_chord_fraction = 0.43
+mass_per_length = {mass}
+torsional_inertia = {inertia}
+inertia_axis = "elastic_axis"
+bending_stiffness = {ei}
+torsional_stiffness = {gj}
+n_elements = 20
+n_modes = 4
+[flight]
+airspeed = {u}
+density = {rho}
+[simulation]
+duration = 0.3
+time_step = 0.0005
+[gust]
+kind = "one_minus_cosine"
+gradient = {h}
+alleviation_factor = 1.0
+[flutter]
+airspeed_range = [{u_lo}, {u_hi}]
+n_airspeeds = 15
+"#,
+        b = 0.9144 / l,
+        c = 1.8288 / l,
+        s = 6.096 / l,
+        xea = 0.603504 / l,
+        mass = 35.71 / m * l,
+        inertia = 8.64 / m / l,
+        ei = 9.77e6 / f / area,
+        gj = 0.988e6 / f / area,
+        u = 100.0 / l,
+        rho = 1.02 / m * l.powi(3),
+        h = 20.0 / l,
+        u_lo = 60.0 / l,
+        u_hi = 200.0 / l,
+    )
+}
+
+fn parse(text: &str) -> Scenario {
+    scenario::parse(text, Path::new("goland_units.toml")).unwrap()
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn goland_in_inches_is_goland_in_metres() {
+    let si = parse(&goland("SI", 1.0, 1.0, 1.0));
+    let inch = parse(&goland("in-lbf-s", INCH, LBF / INCH, LBF));
+
+    // Flutter: speeds in in/s, frequencies in rad/s.
+    let (fs, fi) = (
+        flutter::analyse(&si, None, false).unwrap(),
+        flutter::analyse(&inch, None, false).unwrap(),
+    );
+    for (a, b) in fs.in_vacuo.iter().zip(&fi.in_vacuo) {
+        assert!(relative(*b, *a) < SAME, "in vacuo {a} vs {b}");
+    }
+    for (ms, mi) in [(&fs.eigen, &fi.eigen), (&fs.pk, &fi.pk)] {
+        let (cs, ci) = (
+            ms.as_ref().unwrap().flutter().unwrap(),
+            mi.as_ref().unwrap().flutter().unwrap(),
+        );
+        assert!(
+            relative(ci.airspeed * INCH, cs.airspeed) < SAME
+                && relative(ci.frequency, cs.frequency) < SAME,
+            "SI {cs:?} vs in-lbf-s {ci:?}"
+        );
+    }
+
+    // A CS-25 gust: forces in lbf, moments in lbf in, accelerations in in/s², g the same.
+    let stop = AtomicBool::new(false);
+    let (rs, ri) = (
+        run::simulate(&si, false, &stop).unwrap(),
+        run::simulate(&inch, false, &stop).unwrap(),
+    );
+    let peak = |r: &run::RunResult, name: &str| {
+        let i = r.model.outputs.iter().position(|o| o.name == name).unwrap();
+        (r.largest(i).0, r.model.outputs[i].unit.clone())
+    };
+    for (name, factor, unit) in [
+        ("lift", LBF, "lbf"),
+        ("root_bending_moment", LBF * INCH, "lbf in"),
+        ("tip_ea.deflection", INCH, "in"),
+        ("tip_ea.acceleration", INCH, "in/s^2"),
+        ("tip_ea.load_factor", 1.0, "g"),
+        ("tip_twist", 1.0, "rad"),
+    ] {
+        let ((a, unit_si), (b, unit_in)) = (peak(&rs, name), peak(&ri, name));
+        assert!(a.abs() > 0.0, "{name}: no response");
+        assert!(
+            relative(b * factor, a) < SAME,
+            "{name}: SI {a} {unit_si}, in-lbf-s {b} {unit_in}"
+        );
+        assert_eq!(unit_in, unit, "{name}");
+    }
+    let gust = ri.model.inputs.iter().find(|s| s.name == "gust.w").unwrap();
+    assert_eq!(gust.unit, "in/s");
+
+    // The labels of the files and of the text.
+    let fj = doublet::flutter::report::to_json(&inch, &fi);
+    assert_eq!(fj["units"]["flutter_speed"], "in/s TAS");
+    assert_eq!(fj["units"]["density"], "lbf s^2/in^4");
+    let table = doublet::flutter::report::table(&inch, &fi);
+    assert!(
+        table.contains("U (in/s)") && table.contains("lbf s^2/in^4"),
+        "{table}"
+    );
+    let model = run::model_value(&inch, &ri.model, &ri.fit);
+    assert_eq!(model["unit_system"], "in-lbf-s");
+    assert_eq!(model["units"]["lift"], "lbf");
+    assert_eq!(run::summary_json(&si, &rs)["unit_system"], "SI");
+}
+
+#[test]
+fn unknown_unit_systems_are_refused_with_the_choices() {
+    let text = goland("imperial", 1.0, 1.0, 1.0);
+    let e = scenario::parse(&text, Path::new("u.toml"))
+        .err()
+        .unwrap()
+        .to_string();
+    for words in [
+        "u.toml",
+        "`reference.units`",
+        "imperial",
+        "SI",
+        "in-lbf-s",
+        "mm-t-s",
+    ] {
+        assert!(e.contains(words), "`{words}` missing: {e}");
+    }
+}
