@@ -206,14 +206,19 @@ fn strip_theory_reproduces_the_independent_values() {
 fn doublet_matches_the_panelaero_dlm_on_each_mesh_and_exceeds_strip_theory() {
     let text = std::fs::read_to_string("tests/data/goland_flutter_reference.json").unwrap();
     let reference: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let (strip, _) = strip_flutter(1.02);
+    let strip = [
+        (1.02, strip_flutter(1.02).0),
+        (1.225, strip_flutter(1.225).0),
+    ];
     let cases = reference["dlm"].as_array().unwrap();
     let mut checked = 0;
     for case in cases {
         let density = case["density"].as_f64().unwrap();
-        if density != 1.02 {
-            continue;
-        }
+        let strip = strip
+            .iter()
+            .find(|(d, _)| *d == density)
+            .expect("a density of the test")
+            .1;
         let mesh = case["mesh"].as_array().unwrap();
         let (nc, ns) = (mesh[0].as_u64().unwrap(), mesh[1].as_u64().unwrap());
         let speed = case["flutter_speed"].as_f64().unwrap();
@@ -221,8 +226,8 @@ fn doublet_matches_the_panelaero_dlm_on_each_mesh_and_exceeds_strip_theory() {
         let (u, w) = doublet_flutter(nc as usize, ns as usize, density);
         let (du, dw) = ((u - speed) / speed, (w - frequency) / frequency);
         eprintln!(
-            "mesh {nc} x {ns}: doublet {u:.2} m/s {w:.3} rad/s, DLM {speed:.2} m/s {frequency:.3} rad/s \
-             ({:+.2} %, {:+.2} %)",
+            "mesh {nc} x {ns}, rho {density}: doublet {u:.2} m/s {w:.3} rad/s, DLM {speed:.2} m/s \
+             {frequency:.3} rad/s ({:+.2} %, {:+.2} %)",
             100.0 * du,
             100.0 * dw
         );
@@ -233,5 +238,8 @@ fn doublet_matches_the_panelaero_dlm_on_each_mesh_and_exceeds_strip_theory() {
         );
         checked += 1;
     }
-    assert!(checked >= 4, "{checked} meshes in the reference");
+    assert!(
+        checked >= 8,
+        "{checked} cases (4 meshes, 2 densities) in the reference"
+    );
 }
