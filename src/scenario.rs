@@ -31,7 +31,7 @@ pub const MAX_LENGTH: f64 = 1e6;
 
 /// The largest reduced frequency accepted. Far beyond any subsonic aeroelastic use (flutter
 /// and gust work rarely pass k = 2); resolving k = 100 already takes elements shorter than
-/// b/200, and the kernel is verified to k = 10 over distances of 200 b (tests/kernel_accuracy.rs).
+/// b/200, and the kernel is verified to k = 10 over distances of 200 b (tests/suite/kernel_accuracy.rs).
 pub const MAX_REDUCED_FREQUENCY: f64 = 100.0;
 
 /// Smallest root chord and span of a surface, over b: below it elements degenerate (zero

@@ -32,7 +32,7 @@
 //! pressures themselves are the whole wing's, images included, solved under the symmetric
 //! or antisymmetric reduction (Eqs. 28-29) or in full. A mirrored model and the same
 //! aircraft built as two surfaces with structure on both halves then give the same flutter
-//! (`tests/half_model.rs`). `doublet aero`'s CL, CM and CH keep the whole wing (images
+//! (`tests/suite/half_model.rs`). `doublet aero`'s CL, CM and CH keep the whole wing (images
 //! included, [`crate::aero::loads`]).
 //!
 //! Rows: first the displacement modes (every mode but the gusts, in scenario order), then the

@@ -11,7 +11,7 @@ pub const WIDE_ELEMENT_WARNING: f64 = 2.0;
 
 /// k times the longest element length above which the DPM is warned about: 2π/8, eight
 /// elements per wavelength of the convected pressure wave e^{-ikx} (the DPM's chordwise error
-/// is first order in k Δx, tests/two_dimensional_limit.rs).
+/// is first order in k Δx, tests/suite/two_dimensional_limit.rs).
 pub const UNRESOLVED_WAVE: f64 = std::f64::consts::PI / 4.0;
 
 /// The warnings for solving `mesh` at the reduced frequencies `ks` (none when it resolves

@@ -44,7 +44,7 @@ pub const VON_KARMAN_A: f64 = 1.339;
 /// Concepts and Applications", AIAA 1988; the same coefficients appear in MIL-HDBK-1797
 /// Appendix A, written there with that document's own scale-length symbol):
 /// H(s) = σ sqrt(L/(πU)) (1 + 2.618x)(1 + 0.1298x) / ((1 + 2.083x)(1 + 0.823x)(1 + 0.0898x)).
-/// Measured against the exact spectrum ([`von_karman_approximation_error`], tests/gust_inputs.rs):
+/// Measured against the exact spectrum ([`von_karman_approximation_error`], tests/suite/gust_inputs.rs):
 /// within 0.91 % for L ω/U <= 1, 1.65 % <= 3, 4.51 % <= 10, 10.4 % <= 30; the filter's
 /// variance is 0.9623 σ² (rms 1.9 % low), the ω^-2 tail missing the ω^-5/3 one.
 pub const VON_KARMAN_NUM: [f64; 3] = [1.0, 2.7478, 0.3398];

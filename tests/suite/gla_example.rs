@@ -17,9 +17,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde_json::Value;
 
-mod common;
-
-use common::external::{run_checked, tool_or_skip};
+use crate::common::external::{run_checked, tool_or_skip};
 
 /// The flap budget the design uses (`--flap-limit-deg` default), deg.
 const FLAP_LIMIT_DEG: f64 = 10.0;

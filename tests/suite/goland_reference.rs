@@ -18,7 +18,7 @@ use doublet::structure::beam::{Beam, BeamModes, Profile};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-mod common;
+use crate::common;
 
 /// The Goland beam of scenarios/goland_flutter.toml (SI): semispan 6.096 m, chord 1.8288 m,
 /// elastic axis at 33 % chord, cg 10 % chord behind it, I about the elastic axis.

@@ -23,8 +23,7 @@ use std::path::Path;
 
 use num_complex::Complex64;
 
-mod common;
-use common::*;
+use crate::common::*;
 
 use doublet::aero::gaf;
 use doublet::rfa::{self, Samples};
@@ -243,7 +242,7 @@ fn indicial_responses(ar: usize, times: &[f64]) -> ([[Vec<f64>; 2]; 2], [f64; 2]
 /// 0.026 and 0.026 for AR 40 (the total lift of the AR 20 wing: 0.068 and 0.067) — more than
 /// the 0.03 one might expect of AR 20, so the raw AR 20 value is reported, not asserted
 /// against 0.03. The excess falls like 1/AR (the AR 40 excess is 0.54-0.62 of the AR 20 one
-/// for s in [4, 20], asserted in [0.45, 0.7]), so as in `tests/two_dimensional_limit.rs` the
+/// for s in [4, 20], asserted in [0.45, 0.7]), so as in `tests/suite/two_dimensional_limit.rs` the
 /// 2-D limit is extrapolated, φ_2D ≈ 2 φ_40 - φ_20, and that is compared:
 /// - Küssner, s in [1, 20]: |ψ_2D - ψ| <= 0.008 measured, asserted < 0.015;
 /// - Wagner, s in [2.5, 20]: |φ_2D - φ| <= 0.0083 measured, asserted < 0.015; s in [1, 2.5):

@@ -335,7 +335,7 @@ fn cli_flutter_json_keys() {
 
 /// The bundled Goland wing on the 6 x 20 mesh (0.3048 m square elements): both methods agree
 /// within 2 % (README convergence table: eigen 166.2 m/s, 70.48 rad/s; p-k 166.3, 70.76;
-/// PanelAero's DLM on the same mesh 166.4, 70.48, tests/goland_reference.rs).
+/// PanelAero's DLM on the same mesh 166.4, 70.48, tests/suite/goland_reference.rs).
 #[test]
 fn goland_coarse_mesh_both_methods_agree() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/goland_flutter.toml");

@@ -13,8 +13,7 @@ use std::path::Path;
 use doublet::scenario::parse;
 use num_complex::Complex64;
 
-mod common;
-use common::*;
+use crate::common::*;
 
 #[test]
 fn theodorsen_function_matches_its_table() {

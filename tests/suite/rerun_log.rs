@@ -10,9 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
-mod common;
-
-use common::external::{run_checked, tool_or_skip};
+use crate::common::external::{run_checked, tool_or_skip};
 use doublet::log::rerun::{RerunTarget, record};
 use doublet::log::wing::{self, WingFrames};
 use doublet::run::{RunResult, simulate, write_files};
@@ -96,7 +94,7 @@ fn spawn_without_a_viewer_is_an_error() {
         Command::new(std::env::current_exe().unwrap())
             .args([
                 "--exact",
-                "spawn_without_a_viewer_is_an_error",
+                "rerun_log::spawn_without_a_viewer_is_an_error",
                 "--nocapture",
             ])
             .env("DOUBLET_RERUN_SPAWN_CHILD", "1")

@@ -5,7 +5,7 @@
 //! The two methods are different discretisations of the same integral equation (1): DLM
 //! spreads each panel's doublets along its quarter-chord line, the DPM concentrates them at one
 //! point with Mangler's finite part (Eq. 27). Both converge to the lifting-surface solution as
-//! O(1/Ny) in the strip count (tests/paper_numbers.rs), so on the same coarse mesh they differ
+//! O(1/Ny) in the strip count (tests/suite/paper_numbers.rs), so on the same coarse mesh they differ
 //! by a few percent; the bound below is per case, from the spread of the two methods' coarse
 //! mesh errors against their common converged value: 2.9 % in steady AR 2 lift at Ny = 10,
 //! falling to 1.8 % at Ny = 20. The moment, a first moment of the chordwise pressure, is the
@@ -23,7 +23,8 @@ fn c(v: &Value) -> Complex64 {
 
 #[test]
 fn dpm_agrees_with_panelaero_dlm() {
-    let data: Value = serde_json::from_str(include_str!("data/panelaero_reference.json")).unwrap();
+    let data: Value =
+        serde_json::from_str(include_str!("../data/panelaero_reference.json")).unwrap();
     let (mut worst_cl, mut worst_cm): (f64, f64) = (0.0, 0.0);
     let mut steady_gap = Vec::new();
     for case in data["cases"].as_array().unwrap() {

@@ -10,9 +10,7 @@ use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
-mod common;
-
-use common::external::{run_checked, tool_or_skip};
+use crate::common::external::{run_checked, tool_or_skip};
 use doublet::run::{simulate, write_files};
 use doublet::scenario;
 

@@ -10,9 +10,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 use std::sync::atomic::AtomicBool;
 
-mod common;
-
-use common::external::{run_checked, tool_or_skip};
+use crate::common::external::{run_checked, tool_or_skip};
 use doublet::export::reduce::{
     self, balanced_truncation, frequency_response, gramians, lyapunov, lyapunov_residual,
     modal_truncation, sigma_max,

@@ -6,9 +6,7 @@
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
-mod common;
-
-use common::external::{run_checked, tool_or_skip};
+use crate::common::external::{run_checked, tool_or_skip};
 use doublet::run::{simulate, write_files};
 use doublet::scenario;
 

@@ -1,0 +1,36 @@
+//! The integration tests, one module per subject, linked into one test binary (a test
+//! binary links the whole library: one link instead of one per file). Each module's own
+//! documentation says what it checks. Shared helpers and reference functions: [`common`].
+
+mod common;
+
+mod bad_input;
+mod determinism;
+mod export;
+mod flutter;
+mod fuzz_scenario;
+mod gla_example;
+mod goland_reference;
+mod gust_inputs;
+mod half_model;
+mod identities;
+mod indicial;
+mod kernel_accuracy;
+mod mcap_log;
+mod mcap_node;
+mod mcap_python;
+mod mesh_warnings;
+mod panelaero_comparison;
+mod paper_numbers;
+mod path_safety;
+mod rerun_log;
+mod rfa;
+mod run_section;
+mod structure_beam;
+mod structure_modal;
+mod structure_outputs;
+mod sweep;
+mod time_vs_frequency;
+mod two_dimensional_limit;
+mod units;
+mod wing_log;
