@@ -112,6 +112,8 @@ pub struct RunResult {
     /// With `[feedback]`: of the continuous closed loop.
     pub closed_loop_max_real_eigenvalue: Option<f64>,
     pub warnings: Vec<String>,
+    /// With `[flutter]`: its solution on the run's own fit, or why there is none.
+    pub flutter: Option<Result<crate::flutter::FlutterResult, String>>,
 }
 
 impl RunResult {
@@ -306,7 +308,13 @@ pub fn simulate_with_fit(
             setup.duration
         ));
     }
+    // The flutter of [flutter] from this run's GAF samples and fit: no second DPM sweep.
+    let flutter = scenario
+        .flutter
+        .as_ref()
+        .map(|_| crate::flutter::analyse_fitted(scenario, &fit).map_err(|e| format!("{e:#}")));
     Ok(RunResult {
+        flutter,
         model,
         fit,
         times,
@@ -447,7 +455,7 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
         "input_peaks": in_peaks,
         "warnings": result.warnings,
         // `[flutter]`: the `doublet flutter` result without the per-mode curves.
-        "flutter": scenario.flutter.as_ref().map(|_| crate::flutter::report::summary_value(scenario)),
+        "flutter": result.flutter.as_ref().map(|f| crate::flutter::report::summary_value(scenario, f)),
     })
 }
 

@@ -22,6 +22,7 @@ pub mod report;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use crate::aero::resolution;
 use crate::scenario::Scenario;
 use crate::structure::beam::generalized_eigen;
 
@@ -176,10 +177,69 @@ impl FlutterResult {
     }
 }
 
-/// Solves the scenario's `[flutter]` table (or `settings`, when given, overriding it).
+/// Solves the scenario's `[flutter]` table (or `settings`, when given, overriding it): the
+/// GAF over the `[rfa]` k (and the `[flutter] k`, when it differs) and Roger's fit for the
+/// eigen method.
 pub fn analyse(
     scenario: &Scenario,
     settings: Option<&FlutterSettings>,
+    progress: bool,
+) -> anyhow::Result<FlutterResult> {
+    let settings = settings_of(scenario, settings)?;
+    let file = scenario.file.display();
+    let rfa_k = scenario.rfa.k_samples();
+    let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
+    let samples = (settings.method.eigen() || pk_k == rfa_k).then(|| {
+        crate::rfa::Samples::from_gaf(&crate::aero::gaf::sweep(&scenario.model, &rfa_k, progress))
+    });
+    let fit = match (&samples, settings.method.eigen()) {
+        (Some(s), true) => {
+            Some(crate::rfa::fit(s, &scenario.rfa).map_err(|e| anyhow::anyhow!("{file}: {e}"))?)
+        }
+        _ => None,
+    };
+    solve(scenario, settings, samples.as_ref(), fit.as_ref(), progress)
+}
+
+/// [`analyse`] on the scenario's own Roger fit (`doublet run`'s, of the `[rfa]` k samples it
+/// holds): no DPM solve but for a `[flutter] k` list of its own.
+pub fn analyse_fitted(scenario: &Scenario, fit: &crate::rfa::Fit) -> anyhow::Result<FlutterResult> {
+    let settings = settings_of(scenario, None)?;
+    solve(scenario, settings, Some(&fit.samples), Some(fit), false)
+}
+
+/// Adds a warning unless it is there already (the mesh's warnings reach the result through
+/// the fit and the p-k samples alike).
+fn push_once(warnings: &mut Vec<String>, w: &str) {
+    if !warnings.iter().any(|x| x == w) {
+        warnings.push(w.to_string());
+    }
+}
+
+/// The settings to solve: `settings`, else the scenario's `[flutter]` table.
+fn settings_of<'a>(
+    scenario: &'a Scenario,
+    settings: Option<&'a FlutterSettings>,
+) -> anyhow::Result<&'a FlutterSettings> {
+    let file = scenario.file.display();
+    let Some(settings) = settings.or(scenario.flutter.as_ref()) else {
+        anyhow::bail!(
+            "{file}: `flutter`: missing: add a [flutter] table with airspeeds = [..] or airspeed_range = [lo, hi]"
+        );
+    };
+    if settings.airspeeds.is_empty() || settings.airspeeds.iter().any(|u| u.is_nan() || *u <= 0.0) {
+        anyhow::bail!("{file}: `flutter.airspeeds`: give airspeeds > 0 (true airspeeds)");
+    }
+    Ok(settings)
+}
+
+/// Both methods from the GAF samples at the `[rfa]` k (`rfa_samples`; needed by the eigen
+/// method and by p-k on the same k) and their fit (eigen method).
+fn solve(
+    scenario: &Scenario,
+    settings: &FlutterSettings,
+    rfa_samples: Option<&crate::rfa::Samples>,
+    fit: Option<&crate::rfa::Fit>,
     progress: bool,
 ) -> anyhow::Result<FlutterResult> {
     let file = scenario.file.display();
@@ -188,14 +248,6 @@ pub fn analyse(
             "{file}: `structure`: missing: `doublet flutter` needs a [structure] table and [flight] (density)"
         );
     };
-    let Some(settings) = settings.or(scenario.flutter.as_ref()) else {
-        anyhow::bail!(
-            "{file}: `flutter`: missing: add a [flutter] table with airspeeds = [..] or airspeed_range = [lo, hi]"
-        );
-    };
-    if settings.airspeeds.is_empty() || settings.airspeeds.iter().any(|u| u.is_nan() || *u <= 0.0) {
-        anyhow::bail!("{file}: `flutter.airspeeds`: give airspeeds > 0 (m/s TAS)");
-    }
     let (in_vacuo, _) = in_vacuo(&plant.structure.mass, &plant.structure.stiffness)
         .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
     let mut result = FlutterResult {
@@ -213,27 +265,23 @@ pub fn analyse(
     };
     let rfa_k = scenario.rfa.k_samples();
     let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
-    let rfa_table = if settings.method.eigen() || pk_k == rfa_k {
-        Some(crate::aero::gaf::sweep(&scenario.model, &rfa_k, progress))
-    } else {
-        None
-    };
-    if let Some(t) = &rfa_table {
-        result.warnings.extend(t.warnings.iter().cloned());
+    if rfa_samples.is_some() {
+        for w in resolution::mesh_warnings(&scenario.model.mesh, &rfa_k) {
+            push_once(&mut result.warnings, &w);
+        }
     }
     if settings.method.eigen() {
-        let table = rfa_table.as_ref().expect("swept");
-        let samples = crate::rfa::Samples::from_gaf(table);
-        let fit =
-            crate::rfa::fit(&samples, &scenario.rfa).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        let fit = fit.ok_or_else(|| anyhow::anyhow!("{file}: the eigen method needs the fit"))?;
         result.fit_error = Some((fit.overall.max_rel, fit.overall.rms_rel));
         result.lags = fit.lags.clone();
-        result.warnings.extend(fit.warnings.iter().cloned());
+        for w in &fit.warnings {
+            push_once(&mut result.warnings, w);
+        }
         let r = eigen::solve(
             scenario,
             plant,
             density,
-            &fit,
+            fit,
             &settings.airspeeds,
             &in_vacuo,
         )
@@ -241,19 +289,19 @@ pub fn analyse(
         result.eigen = Some(r);
     }
     if settings.method.pk() {
-        let table = match &rfa_table {
-            Some(t) if pk_k == rfa_k => t.clone(),
+        let own;
+        let samples = match rfa_samples {
+            Some(s) if pk_k == rfa_k => s,
             _ => {
-                let t = crate::aero::gaf::sweep(&scenario.model, &pk_k, progress);
-                for w in &t.warnings {
-                    if !result.warnings.contains(w) {
-                        result.warnings.push(w.clone());
-                    }
+                let table = crate::aero::gaf::sweep(&scenario.model, &pk_k, progress);
+                for w in &table.warnings {
+                    push_once(&mut result.warnings, w);
                 }
-                t
+                own = crate::rfa::Samples::from_gaf(&table);
+                &own
             }
         };
-        let model = pk::PkModel::new(scenario, plant, density, &table)
+        let model = pk::PkModel::new(scenario, plant, density, samples)
             .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         result.pk_k = pk_k;
         result.pk = Some(model.solve(&settings.airspeeds, &in_vacuo));

@@ -26,7 +26,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::{Branch, Crossing, MethodResult, bisect, damping_of, substeps};
-use crate::aero::gaf::GafTable;
+use crate::rfa::Samples;
 use crate::scenario::{Plant, Scenario};
 
 /// The p-k system of one scenario.
@@ -59,33 +59,32 @@ pub struct PkRoot {
 }
 
 impl PkModel {
+    /// The p-k system on the GAF samples (sorted by k, as [`Samples::from_gaf`] gives them;
+    /// repeated k are taken once).
     pub fn new(
         scenario: &Scenario,
         plant: &Plant,
         density: f64,
-        table: &GafTable,
+        samples: &Samples,
     ) -> Result<PkModel, String> {
         let s = &plant.structure;
         let n = s.len();
-        let mut order: Vec<usize> = (0..table.samples.len()).collect();
-        order.sort_by(|a, b| table.samples[*a].k.total_cmp(&table.samples[*b].k));
-        order.dedup_by(|a, b| table.samples[*a].k == table.samples[*b].k);
+        let mut order: Vec<usize> = (0..samples.k.len()).collect();
+        order.dedup_by(|a, b| samples.k[*a] == samples.k[*b]);
         if order.len() < 2 {
             return Err("`flutter.k`: the p-k method needs at least 2 k samples".into());
         }
         for (j, name) in s.names.iter().enumerate() {
-            if table.layout.rows.get(j).map(|r| &r.name) != Some(name)
-                || table.layout.columns.get(j).map(|c| &c.name) != Some(name)
-            {
+            if samples.rows.get(j) != Some(name) || samples.columns.get(j) != Some(name) {
                 return Err(format!(
                     "the GAF rows/columns do not start with the structural coordinate `{name}`"
                 ));
             }
         }
-        let k: Vec<f64> = order.iter().map(|&i| table.samples[i].k).collect();
+        let k: Vec<f64> = order.iter().map(|&i| samples.k[i]).collect();
         let q: Vec<DMatrix<Complex64>> = order
             .iter()
-            .map(|&i| DMatrix::from_fn(n, n, |r, c| table.samples[i].q[r][c]))
+            .map(|&i| DMatrix::from_fn(n, n, |r, c| samples.q[i][r][c]))
             .collect();
         let second = natural_spline(&k, &q);
         Ok(PkModel {

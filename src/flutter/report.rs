@@ -215,8 +215,8 @@ pub fn write_files(dir: &Path, scenario: &Scenario, r: &FlutterResult) -> anyhow
 
 /// The flutter entry of `doublet run`'s summary.json: the JSON above without the per-mode
 /// curves, or `{"error": ..}`.
-pub fn summary_value(scenario: &Scenario) -> Value {
-    match analyse(scenario, None, false) {
+pub fn summary_value(scenario: &Scenario, result: &Result<FlutterResult, String>) -> Value {
+    match result {
         Ok(r) => {
             let mut v = to_json(scenario, &r);
             if let Some(o) = v.as_object_mut() {
@@ -229,7 +229,7 @@ pub fn summary_value(scenario: &Scenario) -> Value {
             }
             v
         }
-        Err(e) => json!({"error": format!("{e:#}")}),
+        Err(e) => json!({"error": e}),
     }
 }
 

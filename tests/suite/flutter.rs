@@ -159,7 +159,13 @@ fn pk_root_solves_the_flutter_determinant() {
     let s = section();
     let plant = s.plant.as_ref().unwrap();
     let table = gaf::sweep(&s.model, &s.rfa.k_samples(), false);
-    let model = PkModel::new(&s, plant, s.air_density.unwrap(), &table).unwrap();
+    let model = PkModel::new(
+        &s,
+        plant,
+        s.air_density.unwrap(),
+        &doublet::rfa::Samples::from_gaf(&table),
+    )
+    .unwrap();
     let u = 60.0;
     let (w, _) = flutter::in_vacuo(&plant.structure.mass, &plant.structure.stiffness).unwrap();
     for &w0 in &w {
