@@ -15,6 +15,7 @@ pub mod flutter;
 pub mod geometry;
 pub mod kernel;
 pub mod log;
+pub mod numerics;
 pub mod plot;
 pub mod report;
 pub mod rfa;

@@ -23,8 +23,8 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use crate::aero::resolution;
+use crate::numerics::generalized_eigen;
 use crate::scenario::Scenario;
-use crate::structure::beam::generalized_eigen;
 
 /// Largest number of airspeeds in `[flutter]`.
 pub const MAX_AIRSPEEDS: usize = 2000;

@@ -223,3 +223,29 @@ pub fn aero_mode(shape: &ModeShape, b: f64) -> (ModeKind, f64) {
         ),
     }
 }
+
+/// A shape (h and ∂h/∂x from (x, y), all in the length unit: a beam's exact interpolation, a
+/// spline of a modal file) sampled at the primary elements of `surfaces` (mesh lengths over
+/// `b`); other elements get zero.
+pub fn sampled_shape(
+    mesh: &Mesh,
+    b: f64,
+    surfaces: &[usize],
+    shape: impl Fn(f64, f64) -> (f64, f64),
+) -> ModeShape {
+    let n = mesh.n_primary;
+    let (mut h_upwash, mut slope_upwash, mut h_doublet) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for (i, e) in mesh.elements[..n].iter().enumerate() {
+        if !surfaces.contains(&e.surface) {
+            continue;
+        }
+        (h_upwash[i], slope_upwash[i]) = shape(e.upwash_point[0] * b, e.upwash_point[1] * b);
+        h_doublet[i] = shape(e.doublet_point[0] * b, e.doublet_point[1] * b).0;
+    }
+    ModeShape::Tabulated {
+        h_upwash,
+        slope_upwash,
+        h_doublet,
+    }
+}

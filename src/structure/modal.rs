@@ -39,7 +39,7 @@
 //! Every error names the file, the line (and column for JSON) or field, and what is allowed.
 //!
 //! The model ([`StructuralModel`]) has one coordinate per mode (unit "1"), the shapes as
-//! [`ModeShape::Tabulated`] in the length unit per unit coordinate (h at the upwash and doublet
+//! [`super::ModeShape::Tabulated`] in the length unit per unit coordinate (h at the upwash and doublet
 //! points, ∂h/∂x at the upwash points of every primary element; zero on surfaces not listed),
 //! and no output points.
 
@@ -49,7 +49,7 @@ use nalgebra::DMatrix;
 use serde::Deserialize;
 
 use super::spline::{PlateSpline, SplineError};
-use super::{InputError, ModeShape, StructuralModel, parse_table};
+use super::{InputError, StructuralModel, parse_table, sampled_shape};
 use crate::geometry::Mesh;
 
 /// Largest number of modes accepted from a file.
@@ -79,7 +79,7 @@ impl From<ModeFileError> for InputError {
 /// Natural frequencies (rad/s, ascending) of M q'' + K q = 0; `None` when M is not positive
 /// definite.
 pub fn natural_frequencies(model: &StructuralModel) -> Option<Vec<f64>> {
-    let (values, _) = super::beam::generalized_eigen(&model.stiffness, &model.mass)?;
+    let (values, _) = crate::numerics::generalized_eigen(&model.stiffness, &model.mass)?;
     Some(values.iter().map(|v| v.max(0.0).sqrt()).collect())
 }
 
@@ -167,7 +167,7 @@ impl ModalInput {
             let field = spline
                 .fit(&table.h[m])
                 .map_err(|e| file_error(&table.names[m], e))?;
-            shapes.push(splined_shape(mesh, b, &surfaces, |x, y| {
+            shapes.push(sampled_shape(mesh, b, &surfaces, |x, y| {
                 spline.eval(&field, x, y)
             }));
         }
@@ -232,31 +232,6 @@ impl ModalInput {
                     })
             })
             .collect()
-    }
-}
-
-/// Evaluates a shape (h and ∂h/∂x from (x, y), all in the length unit) at the primary elements
-/// of `surfaces` (mesh lengths over `b`); other elements get zero. h in the length unit.
-pub fn splined_shape(
-    mesh: &Mesh,
-    b: f64,
-    surfaces: &[usize],
-    shape: impl Fn(f64, f64) -> (f64, f64),
-) -> ModeShape {
-    let n = mesh.n_primary;
-    let (mut h_upwash, mut slope_upwash, mut h_doublet) =
-        (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for (i, e) in mesh.elements[..n].iter().enumerate() {
-        if !surfaces.contains(&e.surface) {
-            continue;
-        }
-        (h_upwash[i], slope_upwash[i]) = shape(e.upwash_point[0] * b, e.upwash_point[1] * b);
-        h_doublet[i] = shape(e.doublet_point[0] * b, e.doublet_point[1] * b).0;
-    }
-    ModeShape::Tabulated {
-        h_upwash,
-        slope_upwash,
-        h_doublet,
     }
 }
 

@@ -4,7 +4,8 @@
 //! equations, and the shapes carried to the aerodynamic points.
 
 use doublet::geometry::{Mesh, SurfaceSpec, uniform_divisions};
-use doublet::structure::beam::{self, Beam, BeamInput, Profile, generalized_eigen};
+use doublet::numerics::generalized_eigen;
+use doublet::structure::beam::{self, Beam, BeamInput, Profile};
 use doublet::structure::{ModeShape, StructuralModel};
 use nalgebra::DMatrix;
 
