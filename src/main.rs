@@ -5,8 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use doublet::report;
-use doublet::scenario;
+mod cli;
 
 #[derive(Parser)]
 #[command(
@@ -127,20 +126,18 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Aero { file, report: r } => run_aero(&file, r.json, r.out, r.no_files),
-        Command::Fit { file, report: r } => {
-            doublet::rfa::report::run(&file, r.json, r.out, r.no_files)
-        }
+        Command::Aero { file, report: r } => cli::aero::command(&file, r.json, r.out, r.no_files),
+        Command::Fit { file, report: r } => cli::fit::command(&file, r.json, r.out, r.no_files),
         Command::Flutter { file, report: r } => {
-            doublet::flutter::report::run(&file, r.json, r.out, r.no_files)
+            cli::flutter::command(&file, r.json, r.out, r.no_files)
         }
         Command::Run {
             file,
             out,
             shard,
             spawn,
-        } => doublet::sweep::run_command(&file, out, shard, spawn),
-        Command::SweepSummary { dir } => doublet::sweep::merge_command(&dir),
+        } => cli::run::command(&file, out, shard, spawn),
+        Command::SweepSummary { dir } => cli::run::merge_command(&dir),
         Command::Export {
             file,
             format,
@@ -148,7 +145,7 @@ fn main() -> ExitCode {
             reduce,
             order,
             band,
-        } => doublet::export::run(&file, &format, out, reduce.as_deref(), order, band),
+        } => cli::export::command(&file, &format, out, reduce.as_deref(), order, band),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -157,28 +154,4 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-fn run_aero(
-    file: &PathBuf,
-    json: bool,
-    out: Option<PathBuf>,
-    no_files: bool,
-) -> anyhow::Result<()> {
-    let scenario = scenario::load(file)?;
-    let results = report::sweep(&scenario);
-    let summary = report::AeroReport::new(&scenario, &results);
-    if !no_files {
-        let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&scenario.name));
-        report::write_files(&dir, &scenario, &results, &summary)?;
-        if !json {
-            println!("wrote {}", dir.display());
-        }
-    }
-    if json {
-        println!("{}", serde_json::to_string(&summary)?);
-    } else {
-        print!("{}", summary.table());
-    }
-    Ok(())
 }

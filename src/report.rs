@@ -12,7 +12,7 @@ use num_complex::Complex64;
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 
-use crate::aero::{FrequencyResult, resolution};
+use crate::aero::FrequencyResult;
 use crate::files::write_atomic;
 use crate::plot::{Figure, Series};
 use crate::scenario::Scenario;
@@ -21,9 +21,6 @@ use crate::scenario::Scenario;
 /// stderr (hidden when stderr is not a terminal).
 pub fn sweep(scenario: &Scenario) -> Vec<FrequencyResult> {
     let ks = &scenario.reduced_frequencies;
-    for w in resolution::mesh_warnings(&scenario.model.mesh, ks) {
-        eprintln!("warning: {}: {w}", scenario.file.display());
-    }
     let bar = ProgressBar::new(ks.len() as u64).with_style(
         ProgressStyle::with_template(
             "{msg} [{bar:30}] {pos}/{len} k, {elapsed} elapsed, eta {eta}",

@@ -20,8 +20,7 @@
 //! Ctrl-C stops the time loop; the files then hold the time simulated so far.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Context;
@@ -34,7 +33,7 @@ use crate::files::write_atomic;
 use crate::plot::{Figure, Series};
 use crate::rfa::report::file_part;
 use crate::rfa::{self, Samples};
-use crate::scenario::{self, Plant, RunSetup, Scenario};
+use crate::scenario::{Plant, RunSetup, Scenario};
 use crate::sim::gust::Gust;
 use crate::sim::integrate::zero_order_hold;
 use crate::sim::turbulence::{dryden_filter, von_karman_filter, white_noise};
@@ -48,9 +47,6 @@ pub fn isa_speed_of_sound(altitude: f64) -> f64 {
     let t = (288.15 - 0.0065 * altitude.min(11_000.0)).max(1.0);
     (1.4 * 287.053 * t).sqrt()
 }
-
-/// Set by the Ctrl-C handler; the time loop checks it every step.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// The input vector u(t) of the state space: gust w, w', w'' (m/s, m/s², m/s³ in SI) then one
 /// command (rad) per actuator. The gust reaches x = 0 at `gust_start_time`, its penetration
@@ -534,18 +530,24 @@ fn write_plots(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::R
 /// Writes model.json, timeseries.csv, states.csv, summary.json, run.mcap, run.rrd (cargo
 /// feature `rerun`, [`crate::log::rerun`]) ([`crate::log::mcap`]) and the
 /// response plots to `dir`.
-pub fn write_files(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::Result<()> {
+pub fn write_files(
+    dir: &Path,
+    scenario: &Scenario,
+    result: &RunResult,
+) -> anyhow::Result<Vec<String>> {
     write_files_to(dir, scenario, result, false)
 }
 
 /// [`write_files`]; with `spawn` the Rerun recording streams to a viewer (a running one, or
 /// `rerun` started from PATH) instead of `run.rrd`, which is written when none can be had.
+/// Returns the warnings of what was not written as asked (the viewer, the plots).
 pub fn write_files_to(
     dir: &Path,
     scenario: &Scenario,
     result: &RunResult,
     spawn: bool,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Vec<String>> {
+    let mut warnings = Vec::new();
     let model = serde_json::to_string_pretty(&model_json(scenario, result))?;
     write_atomic(&dir.join("model.json"), model.as_bytes())?;
     write_atomic(
@@ -573,10 +575,10 @@ pub fn write_files_to(
             && match record(&RerunTarget::Spawn, scenario, result, wing.as_ref()) {
                 Ok(()) => true,
                 Err(e) => {
-                    eprintln!(
-                        "warning: {e:#}; writing {} instead",
+                    warnings.push(format!(
+                        "{e:#}; writing {} instead",
                         dir.join("run.rrd").display()
-                    );
+                    ));
                     false
                 }
             };
@@ -591,56 +593,7 @@ pub fn write_files_to(
     // The plots are a convenience: a failure (e.g. a diverged, non-finite response) is
     // reported but does not fail the run, whose data files are written.
     if let Err(e) = write_plots(dir, scenario, result) {
-        eprintln!("warning: plots not written: {e:#}");
+        warnings.push(format!("plots not written: {e:#}"));
     }
-    Ok(())
-}
-
-/// The `doublet run` command; `spawn` streams the Rerun recording to a viewer.
-pub fn run(file: &Path, out: Option<PathBuf>, spawn: bool) -> anyhow::Result<()> {
-    // Installed first, so that Ctrl-C during the sweep and fit stops before the first step and
-    // still writes the files. A second handler cannot be installed (a library caller with its
-    // own): Ctrl-C then keeps that behaviour.
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
-    let scenario = scenario::load(file)?;
-    let result = simulate(&scenario, true, &INTERRUPTED)?;
-    for w in &result.warnings {
-        eprintln!("warning: {w}");
-    }
-    let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&scenario.name));
-    write_files_to(&dir, &scenario, &result, spawn)?;
-    let m = &result.model;
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "{}: {} states, {} inputs, {} outputs; largest eigenvalue real part {:.4} 1/s; \
-         simulated {} s{}",
-        scenario.name,
-        m.states.len(),
-        m.inputs.len(),
-        m.outputs.len(),
-        result.max_real_eigenvalue,
-        result.times.last().copied().unwrap_or(0.0),
-        if result.interrupted {
-            " (interrupted)"
-        } else {
-            ""
-        }
-    );
-    for name in m.outputs.iter().map(|s| s.name.as_str()) {
-        if name.ends_with("load_factor") || name == "lift" || name == "root_bending_moment" {
-            if let Some(i) = m.output_index(name) {
-                let (v, t) = result.largest(i);
-                let _ = writeln!(
-                    text,
-                    "  peak {name} = {v:.6e} {} at t = {t:.4} s",
-                    m.outputs[i].unit
-                );
-            }
-        }
-    }
-    let _ = writeln!(text, "wrote {}", dir.display());
-    // A closed stdout (e.g. piped into `head`) is not an error of the run: the files are written.
-    let _ = std::io::stdout().write_all(text.as_bytes());
-    Ok(())
+    Ok(warnings)
 }

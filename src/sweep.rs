@@ -460,7 +460,7 @@ pub fn run_sweep(
             let result = run::simulate_with_fit(&case.scenario, fit, false, stop)
                 .with_context(|| format!("case {}", case.name))?;
             let case_dir = dir.join(&case.name);
-            run::write_files(&case_dir, &case.scenario, &result)
+            let written = run::write_files(&case_dir, &case.scenario, &result)
                 .with_context(|| format!("case {}", case.name))?;
             let m = &result.model;
             let peaks = m
@@ -493,7 +493,11 @@ pub fn run_sweep(
                     interrupted: result.interrupted,
                     peaks,
                 },
-                result.warnings,
+                result
+                    .warnings
+                    .into_iter()
+                    .chain(written)
+                    .collect::<Vec<_>>(),
             )))
         })
         .collect();
@@ -677,65 +681,8 @@ fn write_summary(dir: &Path, stem: &str, summary: &Value, rows: &[CaseRow]) -> a
     )
 }
 
-/// Set by the Ctrl-C handler of [`run_command`].
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// `doublet run FILE [--out DIR] [--shard i/n]`: a sweep when the file has `[sweep]`, else
-/// the plain run ([`run::run`]).
-pub fn run_command(
-    file: &Path,
-    out: Option<PathBuf>,
-    shard: Option<Shard>,
-    spawn: bool,
-) -> anyhow::Result<()> {
-    let Some(sweep) = load(file)? else {
-        if let Some(s) = shard {
-            bail!(
-                "--shard {}/{}: {} has no [sweep] table; --shard splits the cases of a sweep",
-                s.index,
-                s.count,
-                file.display()
-            );
-        }
-        return run::run(file, out, spawn);
-    };
-    if spawn {
-        bail!(
-            "--spawn streams one run to a Rerun viewer; {} has a [sweep], whose cases each \
-             write their run.rrd",
-            file.display()
-        );
-    }
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
-    let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&sweep.name));
-    let outcome = run_sweep(&sweep, &dir, shard, true, &INTERRUPTED)?;
-    for (case, ws) in &outcome.warnings {
-        for w in ws {
-            eprintln!("warning: {case}: {w}");
-        }
-    }
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "{}: sweep of {} over {} cases{}, {} ran ({} GAF fit{})",
-        sweep.name,
-        sweep.parameter,
-        sweep.cases.len(),
-        shard
-            .map(|s| format!(" (shard {}/{})", s.index, s.count))
-            .unwrap_or_default(),
-        outcome.rows.len(),
-        outcome.fits,
-        if outcome.fits == 1 { "" } else { "s" }
-    );
-    text.push_str(&summary_text(&outcome.summary));
-    let _ = writeln!(text, "wrote {}", dir.display());
-    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
-    Ok(())
-}
-
 /// The critical cases of the headline outputs (lift, root bending, hinge moments, load factor).
-fn summary_text(summary: &Value) -> String {
+pub fn summary_text(summary: &Value) -> String {
     let mut text = String::new();
     if let Some(crit) = summary["critical"].as_object() {
         for (o, c) in crit {
@@ -856,19 +803,4 @@ pub fn merge(dir: &Path) -> anyhow::Result<Value> {
     let summary = summary_json(&scenario, &file, &parameter, total, None, &rows);
     write_summary(dir, "sweep_summary", &summary, &rows)?;
     Ok(summary)
-}
-
-/// The `doublet sweep-summary DIR` command.
-pub fn merge_command(dir: &Path) -> anyhow::Result<()> {
-    let summary = merge(dir)?;
-    let mut text = format!(
-        "{}: merged {} cases of {}\n",
-        summary["scenario"].as_str().unwrap_or(""),
-        summary["cases_run"],
-        summary["parameter"].as_str().unwrap_or("")
-    );
-    text.push_str(&summary_text(&summary));
-    let _ = writeln!(text, "wrote {}", dir.join("sweep_summary.json").display());
-    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
-    Ok(())
 }

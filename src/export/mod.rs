@@ -22,7 +22,6 @@ pub mod npz;
 pub mod reduce;
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
@@ -30,7 +29,7 @@ use serde_json::Value;
 
 use crate::files::write_atomic;
 use crate::rfa::Fit;
-use crate::scenario::{self, Scenario};
+use crate::scenario::Scenario;
 use crate::statespace::{Signal, StateSpace};
 
 pub use reduce::{Method, Reduction};
@@ -357,28 +356,4 @@ impl Export {
         let _ = writeln!(s, "wrote {}", path.display());
         s
     }
-}
-
-/// The `doublet export` command.
-pub fn run(
-    file: &Path,
-    format: &str,
-    out: Option<PathBuf>,
-    reduce: Option<&str>,
-    order: Option<i64>,
-    band: Option<f64>,
-) -> anyhow::Result<()> {
-    // The options are checked before the (slower) model build.
-    let format = Format::parse(format).map_err(anyhow::Error::msg)?;
-    let method = parse_reduction(reduce, order, band).map_err(anyhow::Error::msg)?;
-    let scenario = scenario::load(file)?;
-    let export = Export::build(&scenario, method, true)?;
-    for w in &export.fit.warnings {
-        eprintln!("warning: {w}");
-    }
-    let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&scenario.name));
-    let path = export.write(&dir, &scenario, format)?;
-    // A closed stdout (e.g. piped into `head`) is not an error: the file is written.
-    let _ = std::io::stdout().write_all(export.summary(&scenario, &path).as_bytes());
-    Ok(())
 }

@@ -8,14 +8,14 @@
 //! `in_vacuo_frequencies`, `density`, `mach`, `agreement` and `warnings`.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde_json::{Value, json};
 
-use super::{FlutterResult, MethodResult, analyse};
+use super::{FlutterResult, MethodResult};
 use crate::files::write_atomic;
 use crate::plot::{Figure, Series};
-use crate::scenario::{self, Scenario};
+use crate::scenario::Scenario;
 
 fn finite(v: f64) -> Value {
     if v.is_finite() { json!(v) } else { Value::Null }
@@ -202,15 +202,21 @@ fn write_plots(dir: &Path, scenario: &Scenario, r: &FlutterResult) -> anyhow::Re
 }
 
 /// Writes flutter.json and the plots to `dir`.
-pub fn write_files(dir: &Path, scenario: &Scenario, r: &FlutterResult) -> anyhow::Result<()> {
+pub fn write_files(
+    dir: &Path,
+    scenario: &Scenario,
+    r: &FlutterResult,
+) -> anyhow::Result<Vec<String>> {
     write_atomic(
         &dir.join("flutter.json"),
         serde_json::to_string_pretty(&to_json(scenario, r))?.as_bytes(),
     )?;
-    if let Err(e) = write_plots(dir, scenario, r) {
-        eprintln!("warning: flutter plots not written: {e:#}");
-    }
-    Ok(())
+    // The plots are a convenience: a failure is a warning, the data file is written.
+    Ok(write_plots(dir, scenario, r)
+        .err()
+        .map(|e| format!("flutter plots not written: {e:#}"))
+        .into_iter()
+        .collect())
 }
 
 /// The flutter entry of `doublet run`'s summary.json: the JSON above without the per-mode
@@ -231,27 +237,4 @@ pub fn summary_value(scenario: &Scenario, result: &Result<FlutterResult, String>
         }
         Err(e) => json!({"error": e}),
     }
-}
-
-/// The `doublet flutter` command.
-pub fn run(file: &Path, json: bool, out: Option<PathBuf>, no_files: bool) -> anyhow::Result<()> {
-    let scenario = scenario::load(file)?;
-    let result = analyse(&scenario, None, !json)?;
-    for w in &result.warnings {
-        eprintln!("warning: {w}");
-    }
-    let value = to_json(&scenario, &result);
-    if !no_files {
-        let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&scenario.name));
-        write_files(&dir, &scenario, &result)?;
-        if !json {
-            println!("wrote {}", dir.display());
-        }
-    }
-    if json {
-        println!("{}", serde_json::to_string(&value)?);
-    } else {
-        print!("{}", table(&scenario, &result));
-    }
-    Ok(())
 }

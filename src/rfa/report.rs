@@ -10,18 +10,18 @@
 //! `Q̃(ik) = Σ_t terms[t] basis_t(ik)` with those lags gives the reported errors.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use num_complex::Complex64;
 use serde_json::{Map, Value, json};
 
 use super::accuracy::ErrorSummary;
-use super::{Fit, Samples, Weighting, settings::WARN_REL_ERROR};
+use super::{Fit, Weighting, settings::WARN_REL_ERROR};
 use crate::aero::gaf;
 use crate::files::write_atomic;
 use crate::plot::{Figure, Series};
-use crate::scenario::{self, Scenario};
+use crate::scenario::Scenario;
 
 /// The scaling of Q, stated in the report once (see [`crate::aero::gaf`]).
 pub const SCALING: &str = "Q_ij = sum_e dp_e^(j) A_e h_i(e): dp over q, areas over b^2, h over b; \
@@ -307,7 +307,7 @@ pub fn write_files(dir: &Path, fit: &Fit, report: &Value) -> anyhow::Result<()> 
 }
 
 /// Header of the report for a scenario.
-fn header(scenario: &Scenario) -> Map<String, Value> {
+pub fn header(scenario: &Scenario) -> Map<String, Value> {
     let b = scenario.semichord;
     let mut m = Map::new();
     m.insert("scenario".into(), json!(scenario.name));
@@ -322,7 +322,7 @@ fn header(scenario: &Scenario) -> Map<String, Value> {
 }
 
 /// Mode rows and output rows must have distinct names (entry weights and plots use them).
-fn check_row_names(scenario: &Scenario, file: &Path) -> anyhow::Result<()> {
+pub fn check_row_names(scenario: &Scenario, file: &Path) -> anyhow::Result<()> {
     let outputs = gaf::output_row_names(&scenario.model);
     for (i, m) in scenario.model.modes.iter().enumerate() {
         if outputs.contains(&m.name) {
@@ -334,36 +334,6 @@ fn check_row_names(scenario: &Scenario, file: &Path) -> anyhow::Result<()> {
                 outputs.join(", ")
             );
         }
-    }
-    Ok(())
-}
-
-/// `doublet fit FILE [--json] [--out DIR] [--no-files]`.
-pub fn run(file: &Path, json: bool, out: Option<PathBuf>, no_files: bool) -> anyhow::Result<()> {
-    let scenario = scenario::load(file)?;
-    check_row_names(&scenario, file)?;
-    let ks = scenario.rfa.k_samples();
-    let table_data = gaf::sweep(&scenario.model, &ks, true);
-    let samples = Samples::from_gaf(&table_data);
-    let mut fit =
-        super::fit(&samples, &scenario.rfa).with_context(|| format!("{}", file.display()))?;
-    fit.warnings
-        .splice(0..0, table_data.warnings.iter().cloned());
-    for w in &fit.warnings {
-        eprintln!("warning: {w}");
-    }
-    let report = fit_json(&fit, header(&scenario));
-    if !no_files {
-        let dir = out.unwrap_or_else(|| PathBuf::from("logs").join(&scenario.name));
-        write_files(&dir, &fit, &report)?;
-        if !json {
-            println!("wrote {}", dir.display());
-        }
-    }
-    if json {
-        println!("{}", serde_json::to_string(&report)?);
-    } else {
-        print!("{}", table(&fit, &scenario.name));
     }
     Ok(())
 }

@@ -1,0 +1,32 @@
+//! `doublet flutter FILE [--json] [--out DIR] [--no-files]`.
+
+use std::path::{Path, PathBuf};
+
+use doublet::flutter::analyse;
+use doublet::flutter::report::{table, to_json, write_files};
+use doublet::scenario;
+
+pub fn command(
+    file: &Path,
+    json: bool,
+    out: Option<PathBuf>,
+    no_files: bool,
+) -> anyhow::Result<()> {
+    let scenario = scenario::load(file)?;
+    let result = analyse(&scenario, None, !json)?;
+    super::warn(&result.warnings);
+    let value = to_json(&scenario, &result);
+    if !no_files {
+        let dir = super::output_dir(out, &scenario.name);
+        super::warn(&write_files(&dir, &scenario, &result)?);
+        if !json {
+            println!("wrote {}", dir.display());
+        }
+    }
+    if json {
+        println!("{}", serde_json::to_string(&value)?);
+    } else {
+        print!("{}", table(&scenario, &result));
+    }
+    Ok(())
+}
