@@ -32,7 +32,7 @@ use crate::rfa::Fit;
 use crate::scenario::Scenario;
 use crate::statespace::{Signal, StateSpace};
 
-pub use reduce::{Method, Reduction};
+pub use reduce::{Truncation, ReducedModel};
 
 /// The file form of the export.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -71,7 +71,7 @@ pub fn parse_reduction(
     reduce: Option<&str>,
     order: Option<i64>,
     band: Option<f64>,
-) -> Result<Option<Method>, String> {
+) -> Result<Option<Truncation>, String> {
     match reduce {
         None => {
             if order.is_some() || band.is_some() {
@@ -103,7 +103,7 @@ pub fn parse_reduction(
                     "`--order` must be at least 1 (the number of states to keep), got {order}"
                 ));
             }
-            Ok(Some(Method::Balanced {
+            Ok(Some(Truncation::Balanced {
                 order: order as usize,
             }))
         }
@@ -127,7 +127,7 @@ pub fn parse_reduction(
                     "`--band` must be a positive, finite frequency in rad/s, got {band}"
                 ));
             }
-            Ok(Some(Method::Modal { band }))
+            Ok(Some(Truncation::Modal { band }))
         }
         Some(other) => Err(format!(
             "`--reduce`: unknown method `{other}`; allowed: balanced (with --order N), modal \
@@ -164,14 +164,14 @@ fn var(name: &str, data: Data) -> Variable {
 pub struct Export {
     pub model: StateSpace,
     pub fit: Fit,
-    pub reduction: Option<Reduction>,
+    pub reduction: Option<ReducedModel>,
 }
 
 impl Export {
     /// Builds the model of `scenario` (GAF sweep, fit, state space) and reduces it if asked.
     pub fn build(
         scenario: &Scenario,
-        method: Option<Method>,
+        method: Option<Truncation>,
         progress: bool,
     ) -> anyhow::Result<Export> {
         // The state space at the run's flight condition, with its time step.
@@ -185,7 +185,7 @@ impl Export {
         scenario: &Scenario,
         model: StateSpace,
         fit: Fit,
-        method: Option<Method>,
+        method: Option<Truncation>,
     ) -> anyhow::Result<Export> {
         let reduction = match method {
             Some(m) => Some(

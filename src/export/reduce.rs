@@ -288,7 +288,7 @@ pub fn measure(full: &StateSpace, reduced: &StateSpace, grid: &[f64]) -> Result<
 
 /// The reduction asked for.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Method {
+pub enum Truncation {
     /// Balanced truncation to `order` states.
     Balanced { order: usize },
     /// Modal truncation keeping the eigenmodes with |λ| <= band (rad/s).
@@ -297,8 +297,8 @@ pub enum Method {
 
 /// A reduced model with what the export reports about it.
 #[derive(Debug, Clone)]
-pub struct Reduction {
-    pub method: Method,
+pub struct ReducedModel {
+    pub method: Truncation,
     pub model: StateSpace,
     pub original_order: usize,
     pub order: usize,
@@ -318,11 +318,11 @@ pub struct Reduction {
     pub dropped_eigenvalues: Vec<Complex64>,
 }
 
-impl Reduction {
+impl ReducedModel {
     pub fn method_name(&self) -> &'static str {
         match self.method {
-            Method::Balanced { .. } => "balanced",
-            Method::Modal { .. } => "modal",
+            Truncation::Balanced { .. } => "balanced",
+            Truncation::Modal { .. } => "modal",
         }
     }
 
@@ -352,8 +352,8 @@ impl Reduction {
             "kept_eigenvalues": eig(&self.kept_eigenvalues),
             "dropped_eigenvalues": eig(&self.dropped_eigenvalues),
             "states_note": match self.method {
-                Method::Balanced { .. } => "balanced.1..r: balanced coordinates in decreasing Hankel singular value (unit mixed)",
-                Method::Modal { .. } => "mode.1..r: real modal coordinates in increasing |λ|; a complex pair takes two consecutive names (Re v, Im v) (unit mixed)",
+                Truncation::Balanced { .. } => "balanced.1..r: balanced coordinates in decreasing Hankel singular value (unit mixed)",
+                Truncation::Modal { .. } => "mode.1..r: real modal coordinates in increasing |λ|; a complex pair takes two consecutive names (Re v, Im v) (unit mixed)",
             },
         })
     }
@@ -402,7 +402,7 @@ fn check_order(order: usize, n: usize) -> Result<(), String> {
 }
 
 /// Balanced truncation to `order` states (module documentation).
-pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<Reduction, String> {
+pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<ReducedModel, String> {
     let n = ss.a.nrows();
     check_order(order, n)?;
     let eigs = eigenvalues(&ss.a)?;
@@ -452,8 +452,8 @@ pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<Reduction, S
     let mut all = eigs.clone();
     all.extend(kept.iter().copied());
     let measured = measure(ss, &model, &frequency_grid(&all))?;
-    Ok(Reduction {
-        method: Method::Balanced { order },
+    Ok(ReducedModel {
+        method: Truncation::Balanced { order },
         original_order: n,
         order,
         band: [0.0, measured.band_1_percent],
@@ -513,7 +513,7 @@ struct RealMode {
 }
 
 /// Modal truncation keeping the eigenmodes with |λ| <= band (module documentation).
-pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<Reduction, String> {
+pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, String> {
     if !(band.is_finite() && band > 0.0) {
         return Err(format!(
             "`--band` must be a positive, finite frequency in rad/s (the modes with |λ| <= band \
@@ -665,8 +665,8 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<Reduction, String>
     let mut all = lambda.clone();
     all.extend(kept.iter().copied());
     let measured = measure(ss, &model, &frequency_grid(&all))?;
-    Ok(Reduction {
-        method: Method::Modal { band },
+    Ok(ReducedModel {
+        method: Truncation::Modal { band },
         original_order: n,
         order: r,
         band: [0.0, band],
@@ -684,10 +684,10 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<Reduction, String>
 }
 
 /// Runs `method` on `ss`.
-pub fn reduce(ss: &StateSpace, method: Method) -> Result<Reduction, String> {
+pub fn reduce(ss: &StateSpace, method: Truncation) -> Result<ReducedModel, String> {
     match method {
-        Method::Balanced { order } => balanced_truncation(ss, order),
-        Method::Modal { band } => modal_truncation(ss, band),
+        Truncation::Balanced { order } => balanced_truncation(ss, order),
+        Truncation::Modal { band } => modal_truncation(ss, band),
     }
 }
 

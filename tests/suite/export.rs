@@ -15,7 +15,7 @@ use doublet::export::reduce::{
     self, balanced_truncation, frequency_response, gramians, lyapunov, lyapunov_residual,
     modal_truncation, sigma_max,
 };
-use doublet::export::{Export, Format, Method, parse_reduction};
+use doublet::export::{Export, Format, Truncation, parse_reduction};
 use doublet::rfa::Fit;
 use doublet::scenario::{self, Scenario};
 use doublet::statespace::StateSpace;
@@ -44,7 +44,7 @@ fn built() -> &'static Built {
     })
 }
 
-fn export(method: Option<Method>) -> Export {
+fn export(method: Option<Truncation>) -> Export {
     let b = built();
     Export::from_model(&b.scenario, b.model.clone(), b.fit.clone(), method).unwrap()
 }
@@ -446,7 +446,7 @@ fn mat_reads_back_equal_to_model_json() {
 #[test]
 fn reduced_files_carry_the_reduction() {
     let b = built();
-    let e = export(Some(Method::Balanced { order: 8 }));
+    let e = export(Some(Truncation::Balanced { order: 8 }));
     let json = e.json(&b.scenario);
     assert_eq!(json["reduction"]["method"], "balanced");
     assert_eq!(json["reduction"]["order"], 8);
@@ -613,7 +613,7 @@ fn bad_input_is_an_error_naming_the_option() {
         &b.scenario,
         b.model.clone(),
         b.fit.clone(),
-        Some(Method::Balanced { order: 23 }),
+        Some(Truncation::Balanced { order: 23 }),
     )
     .err()
     .unwrap()
@@ -775,7 +775,7 @@ fn python_reads_npz_and_mat() {
     for f in [Format::Json, Format::Npz, Format::Mat] {
         full.write(&dir, &b.scenario, f).unwrap();
     }
-    let reduced = export(Some(Method::Balanced { order: 8 }));
+    let reduced = export(Some(Truncation::Balanced { order: 8 }));
     let rd = dir.join("reduced");
     reduced.write(&rd, &b.scenario, Format::Npz).unwrap();
     reduced.write(&rd, &b.scenario, Format::Mat).unwrap();
@@ -792,7 +792,7 @@ fn python_reads_npz_and_mat() {
 #[test]
 fn reduce_dispatches_both_methods() {
     let m = &built().model;
-    let r = reduce::reduce(m, Method::Modal { band: 400.0 }).unwrap();
+    let r = reduce::reduce(m, Truncation::Modal { band: 400.0 }).unwrap();
     assert_eq!(r.method_name(), "modal");
     assert!(
         r.model
