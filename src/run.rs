@@ -30,8 +30,8 @@ use serde_json::{Map, Value, json};
 
 use crate::aero::gaf;
 use crate::files::write_atomic;
+use crate::output::fit::file_part;
 use crate::plot::{Figure, Series};
-use crate::rfa::report::file_part;
 use crate::rfa::{self, Samples};
 use crate::scenario::{Plant, RunSetup, Scenario};
 use crate::sim::gust::Gust;
@@ -451,7 +451,7 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
         "input_peaks": in_peaks,
         "warnings": result.warnings,
         // `[flutter]`: the `doublet flutter` result without the per-mode curves.
-        "flutter": result.flutter.as_ref().map(|f| crate::flutter::report::summary_value(scenario, f)),
+        "flutter": result.flutter.as_ref().map(|f| crate::output::flutter::summary_value(scenario, f)),
     })
 }
 

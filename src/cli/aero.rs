@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use doublet::aero::resolution;
-use doublet::report;
+use doublet::output::aero as report;
 use doublet::scenario;
 
 pub fn command(

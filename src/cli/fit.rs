@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use doublet::output::fit::{check_row_names, fit_json, header, table, write_files};
 use doublet::rfa::Samples;
-use doublet::rfa::report::{check_row_names, fit_json, header, table, write_files};
 use doublet::scenario;
 
 pub fn command(

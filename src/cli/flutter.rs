@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use doublet::flutter::analyse;
-use doublet::flutter::report::{table, to_json, write_files};
+use doublet::output::flutter::{table, to_json, write_files};
 use doublet::scenario;
 
 pub fn command(

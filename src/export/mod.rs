@@ -32,7 +32,7 @@ use crate::rfa::Fit;
 use crate::scenario::Scenario;
 use crate::statespace::{Signal, StateSpace};
 
-pub use reduce::{Truncation, ReducedModel};
+pub use reduce::{ReducedModel, Truncation};
 
 /// The file form of the export.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -17,7 +17,6 @@
 
 pub mod eigen;
 pub mod pk;
-pub mod report;
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;

@@ -28,7 +28,6 @@ pub mod error;
 pub mod lags;
 pub mod pressure;
 pub mod problem;
-pub mod report;
 pub mod settings;
 pub mod solve;
 

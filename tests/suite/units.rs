@@ -150,10 +150,10 @@ fn goland_in_inches_is_goland_in_metres() {
     assert_eq!(gust.unit, "in/s");
 
     // The labels of the files and of the text.
-    let fj = doublet::flutter::report::to_json(&inch, &fi);
+    let fj = doublet::output::flutter::to_json(&inch, &fi);
     assert_eq!(fj["units"]["flutter_speed"], "in/s TAS");
     assert_eq!(fj["units"]["density"], "lbf s^2/in^4");
-    let table = doublet::flutter::report::table(&inch, &fi);
+    let table = doublet::output::flutter::table(&inch, &fi);
     assert!(
         table.contains("U (in/s)") && table.contains("lbf s^2/in^4"),
         "{table}"

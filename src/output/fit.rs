@@ -4,7 +4,7 @@
 //! The JSON object: `k` (samples), `lags` (motion columns), `rows` and `columns` (names; the
 //! first `n_mode_rows` rows are modes, the rest load outputs), `terms` (A0, A1, A2, A3, ... as
 //! rows × columns nested lists), `samples` (`{"k", "Q": [[[re, im], ...], ...]}` per k),
-//! `error` (`max_rel`, `rms_rel`, per part and per entry, see [`super::accuracy`]). With a
+//! `error` (`max_rel`, `rms_rel`, per part and per entry, see [`crate::rfa::accuracy`]). With a
 //! separate gust lag set also `gust_lags`, `gust_columns` and `gust_terms` (A0, A1, A2, Ag1, ...
 //! rows × gust columns); the gust columns' lag terms in `terms` are then zero. Rebuilding
 //! `Q̃(ik) = Σ_t terms[t] basis_t(ik)` with those lags gives the reported errors.
@@ -16,11 +16,11 @@ use anyhow::bail;
 use num_complex::Complex64;
 use serde_json::{Map, Value, json};
 
-use super::accuracy::ErrorSummary;
-use super::{Fit, Weighting, settings::WARN_REL_ERROR};
 use crate::aero::gaf;
 use crate::files::write_atomic;
 use crate::plot::{Figure, Series};
+use crate::rfa::accuracy::ErrorSummary;
+use crate::rfa::{Fit, Weighting, settings::WARN_REL_ERROR};
 use crate::scenario::Scenario;
 
 /// The scaling of Q, stated in the report once (see [`crate::aero::gaf`]).
@@ -234,7 +234,7 @@ pub fn entry_figure(fit: &Fit, row: usize, column: usize) -> Vec<Series> {
             let lags = fit.lags_of(column);
             (
                 k,
-                super::problem::evaluate(k, lags, &fit.coefficients[row][column]),
+                crate::rfa::problem::evaluate(k, lags, &fit.coefficients[row][column]),
             )
         })
         .collect();

@@ -12,8 +12,8 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use super::{FlutterResult, MethodResult};
 use crate::files::write_atomic;
+use crate::flutter::{FlutterResult, MethodResult};
 use crate::plot::{Figure, Series};
 use crate::scenario::Scenario;
 
