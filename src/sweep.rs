@@ -460,7 +460,7 @@ pub fn run_sweep(
             let result = run::simulate_with_fit(&case.scenario, fit, false, stop)
                 .with_context(|| format!("case {}", case.name))?;
             let case_dir = dir.join(&case.name);
-            let written = run::write_files(&case_dir, &case.scenario, &result)
+            let written = crate::output::run::write_files(&case_dir, &case.scenario, &result)
                 .with_context(|| format!("case {}", case.name))?;
             let m = &result.model;
             let peaks = m

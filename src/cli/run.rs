@@ -5,7 +5,8 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::bail;
-use doublet::run::{simulate, write_files_to};
+use doublet::output::run::write_files_to;
+use doublet::run::simulate;
 use doublet::scenario;
 use doublet::sweep::{Shard, load, merge, run_sweep, summary_text};
 

@@ -3,7 +3,7 @@
 //! time simulation) in a file for control-law design scripts:
 //!
 //! - `model.json` (`--format json`): exactly the `model.json` of `doublet run`
-//!   ([`crate::run::model_value`]), plus a `reduction` object when reduced;
+//!   ([`crate::output::run::model_value`]), plus a `reduction` object when reduced;
 //! - `model.npz` (`--format npz`, [`npz`]): arrays `A`, `B`, `C`, `D` (float64, C order),
 //!   `states`, `inputs`, `outputs`, `state_units`, `input_units`, `output_units` (numpy
 //!   unicode arrays), `lags`, `gust_lags` (empty without gust lags), scalars `airspeed`,
@@ -207,7 +207,7 @@ impl Export {
 
     /// The model.json object: `doublet run`'s, plus `reduction` when reduced.
     pub fn json(&self, scenario: &Scenario) -> Value {
-        let mut v = crate::run::model_value(scenario, &self.model, &self.fit);
+        let mut v = crate::output::run::model_value(scenario, &self.model, &self.fit);
         if let (Some(r), Some(map)) = (&self.reduction, v.as_object_mut()) {
             map.insert("reduction".into(), r.to_json());
         }

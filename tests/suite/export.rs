@@ -307,7 +307,8 @@ fn json_is_the_model_json_of_doublet_run() {
         doublet::run::simulate_with_fit(&b.scenario, Some(&b.fit), false, &AtomicBool::new(false))
             .unwrap();
     let run_json =
-        serde_json::to_string_pretty(&doublet::run::model_json(&b.scenario, &result)).unwrap();
+        serde_json::to_string_pretty(&doublet::output::run::model_json(&b.scenario, &result))
+            .unwrap();
     let exported = export(None).bytes(&b.scenario, Format::Json).unwrap();
     assert_eq!(String::from_utf8(exported).unwrap(), run_json);
 }

@@ -8,7 +8,8 @@ use std::sync::atomic::AtomicBool;
 
 use doublet::log::channels::{AERO_STATES, CONTROL, EVENTS, GUST, LOADS, STRUCTURE, field_name};
 use doublet::log::mcap::{TF, WING};
-use doublet::run::{simulate, write_files};
+use doublet::output::run::write_files;
+use doublet::run::simulate;
 use doublet::scenario;
 
 fn temp_dir(tag: &str) -> PathBuf {

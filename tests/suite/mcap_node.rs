@@ -11,7 +11,8 @@ use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
 use crate::common::external::{run_checked, tool_or_skip};
-use doublet::run::{simulate, write_files};
+use doublet::output::run::write_files;
+use doublet::run::simulate;
 use doublet::scenario;
 
 #[test]

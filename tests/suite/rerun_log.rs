@@ -13,7 +13,8 @@ use std::sync::atomic::AtomicBool;
 use crate::common::external::{run_checked, tool_or_skip};
 use doublet::log::rerun::{RerunTarget, record};
 use doublet::log::wing::{self, WingFrames};
-use doublet::run::{RunResult, simulate, write_files};
+use doublet::output::run::write_files;
+use doublet::run::{RunResult, simulate};
 use doublet::scenario::{self, Scenario};
 
 fn temp_dir(tag: &str) -> PathBuf {

@@ -10,7 +10,8 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use doublet::aero::gaf::GafLayout;
-use doublet::run::{build_model, inputs_at, simulate, write_files};
+use doublet::output::run::write_files;
+use doublet::run::{build_model, inputs_at, simulate};
 use doublet::scenario::{ScenarioError, parse};
 use doublet::sim::integrate::{rk4_step, zero_order_hold};
 

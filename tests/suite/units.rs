@@ -158,10 +158,13 @@ fn goland_in_inches_is_goland_in_metres() {
         table.contains("U (in/s)") && table.contains("lbf s^2/in^4"),
         "{table}"
     );
-    let model = run::model_value(&inch, &ri.model, &ri.fit);
+    let model = doublet::output::run::model_value(&inch, &ri.model, &ri.fit);
     assert_eq!(model["unit_system"], "in-lbf-s");
     assert_eq!(model["units"]["lift"], "lbf");
-    assert_eq!(run::summary_json(&si, &rs)["unit_system"], "SI");
+    assert_eq!(
+        doublet::output::run::summary_json(&si, &rs)["unit_system"],
+        "SI"
+    );
 }
 
 #[test]
