@@ -2,6 +2,7 @@
 //! tend to the in-vacuo structure at low airspeed, the p-k root solves the flutter
 //! determinant, bad `[flutter]` input is refused with the key named, and the CLI contract.
 
+use crate::common;
 use std::path::Path;
 use std::process::Command;
 
@@ -62,10 +63,6 @@ fn section() -> scenario::Scenario {
     parse(&format!("{SECTION}{FLUTTER}")).unwrap()
 }
 
-fn relative(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
-
 #[test]
 fn eigen_and_pk_agree_on_the_flutter_point() {
     let s = section();
@@ -85,8 +82,14 @@ fn eigen_and_pk_agree_on_the_flutter_point() {
             .clone();
     assert_eq!(e.mode, "pitch");
     assert_eq!(p.mode, "pitch");
-    assert!(relative(e.airspeed, p.airspeed) < 0.02, "{e:?} vs {p:?}");
-    assert!(relative(e.frequency, p.frequency) < 0.02, "{e:?} vs {p:?}");
+    assert!(
+        common::relative(e.airspeed, p.airspeed) < 0.02,
+        "{e:?} vs {p:?}"
+    );
+    assert!(
+        common::relative(e.frequency, p.frequency) < 0.02,
+        "{e:?} vs {p:?}"
+    );
     // Within the range, between the two uncoupled frequencies.
     assert!(p.airspeed > 40.0 && p.airspeed < 120.0, "{p:?}");
     assert!(
@@ -102,7 +105,7 @@ fn eigen_and_pk_agree_on_the_flutter_point() {
     for (a, b) in eb.iter().zip(pb) {
         for i in (0..a.airspeed.len()).filter(|i| a.airspeed[*i] <= 1.3 * p.airspeed) {
             assert!(
-                relative(a.frequency[i], b.frequency[i]) < 0.02,
+                common::relative(a.frequency[i], b.frequency[i]) < 0.02,
                 "{} at {}",
                 a.name,
                 a.airspeed[i]
@@ -138,16 +141,16 @@ fn low_airspeed_tends_to_the_in_vacuo_structure() {
     for j in 0..2 {
         let (we, wp) = (e.branches[j].frequency[0], p.branches[j].frequency[0]);
         assert!(
-            relative(we, r.in_vacuo[j]) < 2e-3,
+            common::relative(we, r.in_vacuo[j]) < 2e-3,
             "eigen {we} vs {}",
             r.in_vacuo[j]
         );
         assert!(
-            relative(wp, r.in_vacuo[j]) < 2e-3,
+            common::relative(wp, r.in_vacuo[j]) < 2e-3,
             "p-k {wp} vs {}",
             r.in_vacuo[j]
         );
-        assert!(relative(we, wp) < 1e-3, "{we} vs {wp}");
+        assert!(common::relative(we, wp) < 1e-3, "{we} vs {wp}");
         assert!(e.branches[j].damping[0].abs() < 1e-2);
         assert!(p.branches[j].damping[0].abs() < 1e-2);
     }
@@ -364,10 +367,16 @@ fn goland_coarse_mesh_both_methods_agree() {
     let e = r.eigen.as_ref().unwrap().flutter().unwrap().clone();
     let p = r.pk.as_ref().unwrap().flutter().unwrap().clone();
     assert_eq!((e.mode.as_str(), p.mode.as_str()), ("mode2", "mode2"));
-    assert!(relative(e.airspeed, p.airspeed) < 0.02, "{e:?} vs {p:?}");
-    assert!(relative(e.frequency, p.frequency) < 0.02, "{e:?} vs {p:?}");
-    assert!(relative(p.airspeed, 166.3) < 0.01, "{p:?}");
-    assert!(relative(p.frequency, 70.76) < 0.01, "{p:?}");
+    assert!(
+        common::relative(e.airspeed, p.airspeed) < 0.02,
+        "{e:?} vs {p:?}"
+    );
+    assert!(
+        common::relative(e.frequency, p.frequency) < 0.02,
+        "{e:?} vs {p:?}"
+    );
+    assert!(common::relative(p.airspeed, 166.3) < 0.01, "{p:?}");
+    assert!(common::relative(p.frequency, 70.76) < 0.01, "{p:?}");
 }
 
 /// `doublet flutter` needs the structure, `[flight] density` and `[flutter]`, not the run's

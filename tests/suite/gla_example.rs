@@ -11,7 +11,8 @@
 //! is the committed `examples/gla/gla_gain.json` and the committed closed-loop scenario gives
 //! the same response.
 
-use std::path::{Path, PathBuf};
+use crate::common;
+use std::path::PathBuf;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
@@ -36,37 +37,10 @@ fn manifest() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn read_json(path: &Path) -> Value {
-    let text = std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
 fn num(v: &Value, key: &str) -> f64 {
     v[key]
         .as_f64()
         .unwrap_or_else(|| panic!("`{key}` is not a number in {v}"))
-}
-
-/// timeseries.csv as (header, rows).
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse::<f64>().unwrap_or_else(|e| panic!("{v}: {e}")))
-                .collect::<Vec<f64>>()
-        })
-        .collect();
-    (header, rows)
 }
 
 fn column(header: &[String], name: &str) -> usize {
@@ -118,10 +92,10 @@ fn gla_example_designs_and_alleviates() {
         "GLA: K = ",
     );
 
-    let result = read_json(&dir.join("gla_result.json"));
-    let design = read_json(&dir.join("gla_design.json"));
-    let summary = read_json(&dir.join("closed_loop/summary.json"));
-    let open_summary = read_json(&dir.join("open_loop/summary.json"));
+    let result = common::read_json(&dir.join("gla_result.json"));
+    let design = common::read_json(&dir.join("gla_design.json"));
+    let summary = common::read_json(&dir.join("closed_loop/summary.json"));
+    let open_summary = common::read_json(&dir.join("open_loop/summary.json"));
 
     // Stable: the continuous closed loop (doublet's own eigenvalues), no slower than the open
     // loop's slowest mode (the design bound), the sampled loop, and a gain margin of 2 at least.
@@ -141,8 +115,8 @@ fn gla_example_designs_and_alleviates() {
     assert!(gm >= 2.0, "gain margin {gm} < 2");
 
     // The loads, measured from the two logs.
-    let (h_ol, ol) = read_csv(&dir.join("open_loop/timeseries.csv"));
-    let (h_cl, cl) = read_csv(&dir.join("closed_loop/timeseries.csv"));
+    let (h_ol, ol) = common::read_csv(&dir.join("open_loop/timeseries.csv"));
+    let (h_cl, cl) = common::read_csv(&dir.join("closed_loop/timeseries.csv"));
     let peak = |rows: &[Vec<f64>], c: usize| rows.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
     let peak_ol = peak(&ol, column(&h_ol, "root_bending_moment"));
     let peak_cl = peak(&cl, column(&h_cl, "root_bending_moment"));
@@ -180,8 +154,10 @@ fn gla_example_designs_and_alleviates() {
     assert!(flap_deg > 0.99 * FLAP_LIMIT_DEG, "flap {flap_deg} deg");
 
     // The fresh gain is the committed one.
-    let fresh = gain_of(&read_json(&dir.join("gla_gain.json")));
-    let committed = gain_of(&read_json(&manifest().join("examples/gla/gla_gain.json")));
+    let fresh = gain_of(&common::read_json(&dir.join("gla_gain.json")));
+    let committed = gain_of(&common::read_json(
+        &manifest().join("examples/gla/gla_gain.json"),
+    ));
     assert_eq!(fresh.0, committed.0, "gain inputs");
     assert_eq!(fresh.1, committed.1, "gain outputs");
     let scale = committed.2.iter().fold(0.0f64, |m, k| m.max(k.abs()));

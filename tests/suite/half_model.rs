@@ -8,6 +8,7 @@
 //! structure then describes both halves. For the beam the left half's shapes are the right
 //! half's, copied element by element in code (a beam carries one surface).
 
+use crate::common;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
@@ -31,10 +32,6 @@ fn edit(text: &str, from: &str, to: &str) -> String {
     text.replacen(from, to, 1)
 }
 
-fn relative(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
-
 /// Flutter speed and frequency of both methods, and the in-vacuo frequencies.
 fn flutter_points(s: &Scenario) -> (Vec<(f64, f64)>, Vec<f64>) {
     let r = flutter::analyse(s, None, false).unwrap();
@@ -56,11 +53,14 @@ fn assert_same_flutter(mirrored: &Scenario, explicit: &Scenario) {
     let (fm, wm) = flutter_points(mirrored);
     let (fe, we) = flutter_points(explicit);
     for (a, b) in wm.iter().zip(&we) {
-        assert!(relative(*b, *a) < IDENTITY, "in vacuo {a} vs {b} rad/s");
+        assert!(
+            common::relative(*b, *a) < IDENTITY,
+            "in vacuo {a} vs {b} rad/s"
+        );
     }
     for ((um, om), (ue, oe)) in fm.iter().zip(&fe) {
         assert!(
-            relative(*ue, *um) < IDENTITY && relative(*oe, *om) < IDENTITY,
+            common::relative(*ue, *um) < IDENTITY && common::relative(*oe, *om) < IDENTITY,
             "flutter: mirrored {um} m/s {om} rad/s, two surfaces {ue} m/s {oe} rad/s"
         );
     }
@@ -84,7 +84,7 @@ fn assert_same_half_wing_loads(mirrored: &Scenario, explicit: &Scenario) {
     for ((n, a), b) in names.iter().zip(&pm).zip(&pe) {
         assert!(a.abs() > 0.0, "{n}: no load");
         assert!(
-            relative(*b, *a) < IDENTITY,
+            common::relative(*b, *a) < IDENTITY,
             "{n}: mirrored {a}, two surfaces {b}"
         );
     }

@@ -2,8 +2,8 @@
 //! topic and schema, one message per topic per output time step, increasing log times, values
 //! equal to timeseries.csv, the summary, statistics, metadata and attachments.
 
+use crate::common;
 use std::collections::{BTreeMap, HashMap};
-use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
 use doublet::log::channels::{AERO_STATES, CONTROL, EVENTS, GUST, LOADS, STRUCTURE, field_name};
@@ -11,29 +11,6 @@ use doublet::log::mcap::{TF, WING};
 use doublet::output::run::write_files;
 use doublet::run::simulate;
 use doublet::scenario;
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("doublet_mcap_{tag}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-/// timeseries.csv as column name -> values.
-fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .filter(|l| !l.is_empty())
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
 
 /// The topic a timeseries.csv column belongs to in the bundled section scenario.
 fn expected_topic(column: &str) -> &'static str {
@@ -60,11 +37,11 @@ fn expected_topic(column: &str) -> &'static str {
 fn run_mcap_matches_timeseries() {
     let s = scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
-    let dir = temp_dir("bact");
+    let dir = common::temp_dir("mcap", "bact");
     write_files(&dir, &s, &result).unwrap();
     let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
-    let (header, rows) = read_csv(&dir.join("timeseries.csv"));
-    let (state_header, state_rows) = read_csv(&dir.join("states.csv"));
+    let (header, rows) = common::read_csv(&dir.join("timeseries.csv"));
+    let (state_header, state_rows) = common::read_csv(&dir.join("states.csv"));
     let n = rows.len();
     assert_eq!(n, result.times.len());
     assert_eq!(state_rows.len(), n);
@@ -276,7 +253,7 @@ fn interrupted_run_leaves_finished_mcap() {
     let s = scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(true)).unwrap();
     assert!(result.interrupted);
-    let dir = temp_dir("interrupted");
+    let dir = common::temp_dir("mcap", "interrupted");
     write_files(&dir, &s, &result).unwrap();
     let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
     let summary = mcap::Summary::read(&bytes)

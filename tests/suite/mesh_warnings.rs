@@ -3,20 +3,11 @@
 //! (40 chordwise elements instead of 8) give the wide-element warning from `aero`, `fit`,
 //! `run`, `flutter`, `export` and a sweep, and the bundled mesh gives none.
 
+use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const WIDE: &str = "times wider than long";
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "doublet_mesh_warnings_{name}_{}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// The scenario file `name` with nchord = 40 (elements 0.010 m long, 0.041 m wide) when
 /// `wide`, written into `dir`.
@@ -46,7 +37,7 @@ fn stderr_of(args: &[&str]) -> String {
 
 #[test]
 fn every_command_that_solves_the_dpm_warns_about_wide_elements() {
-    let dir = temp_dir("wide");
+    let dir = common::temp_dir("mesh_warnings", "wide");
     for (wide, expect) in [(true, true), (false, false)] {
         let file = scenario(&dir, "bact_section_gust.toml", wide);
         let sweep = scenario(&dir, "section_gust_length_sweep.toml", wide);

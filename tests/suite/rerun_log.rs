@@ -6,6 +6,7 @@
 //! clearly that it was skipped.
 #![cfg(feature = "rerun")]
 
+use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
@@ -16,13 +17,6 @@ use doublet::log::wing::{self, WingFrames};
 use doublet::output::run::write_files;
 use doublet::run::{RunResult, simulate};
 use doublet::scenario::{self, Scenario};
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("doublet_rerun_{tag}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// The bundled scenario's run and its wing frames (it logs the wing by default).
 fn bundled() -> (Scenario, RunResult, WingFrames) {
@@ -48,7 +42,7 @@ fn listing(dir: &Path) -> Vec<String> {
 #[test]
 fn run_rrd_is_written_whole() {
     let (s, result, frames) = bundled();
-    let dir = temp_dir("file");
+    let dir = common::temp_dir("rerun", "file");
     let path = dir.join("run.rrd");
     record(&RerunTarget::File(path.clone()), &s, &result, Some(&frames)).unwrap();
     let bytes = std::fs::read(&path).unwrap();
@@ -90,7 +84,7 @@ fn spawn_without_a_viewer_is_an_error() {
         }
         return;
     }
-    let empty = temp_dir("no_path");
+    let empty = common::temp_dir("rerun", "no_path");
     let stdout = run_checked(
         Command::new(std::env::current_exe().unwrap())
             .args([
@@ -128,7 +122,7 @@ fn rerun_sdk_reads_run_rrd() {
         rerun.display()
     );
     let (s, result, frames) = bundled();
-    let dir = temp_dir("python");
+    let dir = common::temp_dir("rerun", "python");
     write_files(&dir, &s, &result).unwrap();
     let path = dir.join("run.rrd");
     // write_files (what `doublet run` calls) writes run.rrd.

@@ -2,7 +2,8 @@
 //! the zero-order-hold integration converges like RK4 towards it, a control step settles on
 //! the static aeroelastic solution, and bad input gives clear errors.
 
-use std::path::{Path, PathBuf};
+use crate::common;
+use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
@@ -90,13 +91,6 @@ fn with_damping(text: String, zeta: f64) -> String {
     text.replace("DAMPING", &zeta.to_string())
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("doublet_run_{tag}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn matrix(v: &serde_json::Value) -> DMatrix<f64> {
     let rows: Vec<Vec<f64>> = serde_json::from_value(v.clone()).unwrap();
     let n = rows.len();
@@ -113,7 +107,7 @@ fn names(v: &serde_json::Value) -> Vec<String> {
 /// output. RK4's local error is ~(λ h)⁵/120 with |λ h| <= 0.06 here (the fastest lag pole,
 /// (U/b) β ≈ 1000 1/s, times h = 5e-5 s), so 1e-6 of each output's peak is a safe bound.
 fn check_consistency(tag: &str, text: &str, samples: usize, files: &[(&str, &str)]) {
-    let dir = temp_dir(tag);
+    let dir = common::temp_dir("run", tag);
     let file = dir.join("case.toml");
     std::fs::write(&file, text).unwrap();
     for (name, content) in files {
@@ -260,7 +254,7 @@ fn pitch_rate_feedback_damps_and_stays_consistent() {
     let gains = r#"{"inputs": ["command.flap"], "outputs": ["pitch_rate"], "K": [[0.05]]}"#;
     let text = with_damping(scenario(GUST), 0.02) + "[feedback]\ngain_file = \"gains.json\"\n";
     check_consistency("feedback", &text, 1201, &[("gains.json", gains)]);
-    let dir = temp_dir("feedback_margin");
+    let dir = common::temp_dir("run", "feedback_margin");
     std::fs::write(dir.join("gains.json"), gains).unwrap();
     let file = dir.join("case.toml");
     let s = parse(&text, &file).unwrap();
@@ -294,7 +288,7 @@ fn a_stopped_run_still_writes_complete_files() {
     let result = simulate(&s, false, &AtomicBool::new(true)).unwrap();
     assert!(result.interrupted);
     assert_eq!(result.times.len(), 1);
-    let dir = temp_dir("stopped");
+    let dir = common::temp_dir("run", "stopped");
     write_files(&dir, &s, &result).unwrap();
     let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
     assert_eq!(csv.lines().count(), 2);
@@ -494,7 +488,7 @@ fn bad_input_is_named() {
 /// The CLI reports a bad scenario on stderr with a failure exit code.
 #[test]
 fn the_cli_rejects_a_bad_scenario() {
-    let dir = temp_dir("bad");
+    let dir = common::temp_dir("run", "bad");
     let file = dir.join("case.toml");
     std::fs::write(&file, sim("1.0", "0.0")).unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_doublet"))

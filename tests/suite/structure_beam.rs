@@ -3,6 +3,7 @@
 //! Goland wing's coupled bending-torsion frequencies against the exact solution of the beam
 //! equations, and the shapes carried to the aerodynamic points.
 
+use crate::common;
 use doublet::geometry::{Mesh, SurfaceSpec, uniform_divisions};
 use doublet::numerics::generalized_eigen;
 use doublet::structure::beam::{self, Beam, BeamInput, Profile};
@@ -24,10 +25,6 @@ fn uniform(ei: f64, gj: f64, m: f64, i_ea: f64, e: f64, l: f64, n: usize) -> Bea
         cg_offset: Profile::uniform(e),
         n_elements: n,
     }
-}
-
-fn relative(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 /// ω_n = (β_n L)² sqrt(EI / (m L⁴)).
@@ -52,7 +49,7 @@ fn uniform_cantilever_bending_frequencies() {
     let beam = uniform(ei, 1e12, m, 0.1, 0.0, l, 20);
     let modes = beam.modes(3).unwrap();
     for (got, want) in modes.frequencies.iter().zip(bending_exact(ei, m, l)) {
-        assert!(relative(*got, want) < 2e-5, "{got} vs {want}");
+        assert!(common::relative(*got, want) < 2e-5, "{got} vs {want}");
     }
 }
 
@@ -73,7 +70,7 @@ fn uniform_cantilever_torsion_frequencies() {
         let bound = 1.2 * k_l * k_l / 24.0;
         assert!(*got >= want, "{got} vs {want}");
         assert!(
-            relative(*got, want) < bound,
+            common::relative(*got, want) < bound,
             "{got} vs {want}, bound {bound}"
         );
     }
@@ -89,8 +86,8 @@ fn frequencies_converge_at_the_element_orders() {
         let b = uniform(ei, 1e12, m, i, 0.0, l, n).modes(3).unwrap();
         let t = uniform(1e12, gj, m, i, 0.0, l, n).modes(3).unwrap();
         errors.push((
-            relative(b.frequencies[2], bend),
-            relative(t.frequencies[2], twist),
+            common::relative(b.frequencies[2], bend),
+            common::relative(t.frequencies[2], twist),
         ));
     }
     println!("third-mode errors with 4, 8, 16 elements (bending, torsion): {errors:?}");
@@ -165,12 +162,12 @@ fn goland_frequencies_match_the_exact_coupled_solution() {
     println!("Goland exact {exact:?}, 20 elements {:?}", fe.frequencies);
     for (got, want) in fe.frequencies.iter().zip(&exact) {
         // Linear torsion elements dominate the error: about 0.1 % on the third mode.
-        assert!(relative(*got, *want) < 2e-3, "{got} vs {want}");
+        assert!(common::relative(*got, *want) < 2e-3, "{got} vs {want}");
     }
     // And the first two to 0.01 % with 80 elements.
     let fine = goland(80).modes(2).unwrap();
     for (got, want) in fine.frequencies.iter().zip(&exact) {
-        assert!(relative(*got, *want) < 1e-4, "{got} vs {want}");
+        assert!(common::relative(*got, *want) < 1e-4, "{got} vs {want}");
     }
 }
 
@@ -188,7 +185,7 @@ fn goland_frequencies_near_the_published_values() {
     let uncoupled = bending_exact(ei, m, l)[0];
     assert!(fe.frequencies[0] < uncoupled, "Rayleigh bound");
     for (got, want) in fe.frequencies.iter().zip(published) {
-        assert!(relative(*got, want) < 0.035, "{got} vs {want}");
+        assert!(common::relative(*got, want) < 0.035, "{got} vs {want}");
     }
 }
 
@@ -214,8 +211,8 @@ fn inertia_about_the_cg_is_moved_to_the_elastic_axis() {
     let setup = input.setup(&surfaces, b).unwrap();
     let (_, _, m, i, e, _) = GOLAND;
     let i_ea = setup.beam.inertia_ea.at(0.5);
-    assert!(relative(i_ea, i + m * e * e) < 1e-12, "{i_ea}");
-    assert!(relative(setup.beam.cg_offset.at(0.3), e) < 1e-12);
+    assert!(common::relative(i_ea, i + m * e * e) < 1e-12, "{i_ea}");
+    assert!(common::relative(setup.beam.cg_offset.at(0.3), e) < 1e-12);
     assert!((setup.beam.root[0] - 0.33 * 1.8288).abs() < 1e-12);
 }
 
@@ -298,7 +295,7 @@ fn shapes_follow_bending_and_twist_at_the_aero_points() {
             assert!((hd[i] - (wd - (xd - x_ea) * td)).abs() < 1e-12);
         }
         // Diagonal stiffness ω² and unit mass.
-        assert!(relative(model.stiffness[(j, j)], modes.frequencies[j].powi(2)) < 1e-12);
+        assert!(common::relative(model.stiffness[(j, j)], modes.frequencies[j].powi(2)) < 1e-12);
         assert_eq!(model.mass[(j, j)], 1.0);
     }
     let names: Vec<_> = model.points.iter().map(|p| p.name.as_str()).collect();
@@ -384,7 +381,7 @@ fn build_from_the_table() {
     let f: Vec<f64> = (0..3).map(|j| model.stiffness[(j, j)].sqrt()).collect();
     let exact = goland_exact(3);
     for (got, want) in f.iter().zip(&exact) {
-        assert!(relative(*got, *want) < 2e-3, "{got} vs {want}");
+        assert!(common::relative(*got, *want) < 2e-3, "{got} vs {want}");
     }
 }
 
@@ -485,6 +482,6 @@ fn goland_scenario_structure_builds() {
     let model = beam::build(&file["structure"], &mesh, b).unwrap();
     let exact = goland_exact(3);
     for (j, want) in exact.iter().enumerate() {
-        assert!(relative(model.stiffness[(j, j)].sqrt(), *want) < 2e-3);
+        assert!(common::relative(model.stiffness[(j, j)].sqrt(), *want) < 2e-3);
     }
 }

@@ -1,19 +1,11 @@
 //! `doublet run` sweeps: case folders, the sweep summary and its critical cases, `--shard`,
 //! the merge command, validation of `[sweep]`, and that a case equals a plain run.
 
-use std::path::{Path, PathBuf};
+use crate::common;
+use std::path::Path;
 use std::process::Command;
 
-use serde_json::Value;
-
 use doublet::sweep::{self, case_name, parse_shard};
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("doublet_sweep_{tag}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// The bundled section scenario, shortened to 0.4 s, with `extra` appended.
 fn section(extra: &str) -> String {
@@ -38,10 +30,6 @@ fn doublet(args: &[&str]) -> (bool, String, String) {
     )
 }
 
-fn read_json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 fn run_ok(file: &Path, out: &Path, extra: &[&str]) -> String {
     let mut args = vec![
         "run",
@@ -57,7 +45,7 @@ fn run_ok(file: &Path, out: &Path, extra: &[&str]) -> String {
 
 #[test]
 fn three_case_sweep_writes_cases_and_names_the_critical_case() {
-    let dir = temp_dir("three");
+    let dir = common::temp_dir("sweep", "three");
     let file = dir.join("s.toml");
     std::fs::write(
         &file,
@@ -73,12 +61,12 @@ fn three_case_sweep_writes_cases_and_names_the_critical_case() {
         for f in ["model.json", "timeseries.csv", "summary.json"] {
             assert!(out.join(n).join(f).is_file(), "{n}/{f} missing");
         }
-        let s = read_json(&out.join(n).join("summary.json"));
+        let s = common::read_json(&out.join(n).join("summary.json"));
         // The CS-25 design gust velocity at each H (no amplitude given).
         assert!(s["gust"]["amplitude"].as_f64().unwrap() > 10.0);
         case_summaries.push(s);
     }
-    let summary = read_json(&out.join("sweep_summary.json"));
+    let summary = common::read_json(&out.join("sweep_summary.json"));
     assert_eq!(summary["parameter"], "gust.gradient");
     assert_eq!(summary["cases"].as_array().unwrap().len(), 3);
     let outputs: Vec<String> = summary["outputs"]
@@ -133,7 +121,7 @@ fn three_case_sweep_writes_cases_and_names_the_critical_case() {
 
 #[test]
 fn shard_runs_the_odd_cases_and_the_shards_merge() {
-    let dir = temp_dir("shard");
+    let dir = common::temp_dir("sweep", "shard");
     let file = dir.join("s.toml");
     std::fs::write(
         &file,
@@ -151,7 +139,7 @@ fn shard_runs_the_odd_cases_and_the_shards_merge() {
     folders.sort();
     assert_eq!(folders, ["gust.gradient=20", "gust.gradient=60"]);
     assert!(!out.join("sweep_summary.json").exists());
-    let shard = read_json(&out.join("sweep_summary.shard-1-of-2.json"));
+    let shard = common::read_json(&out.join("sweep_summary.shard-1-of-2.json"));
     let idx: Vec<u64> = shard["cases"]
         .as_array()
         .unwrap()
@@ -169,12 +157,12 @@ fn shard_runs_the_odd_cases_and_the_shards_merge() {
     run_ok(&file, &out, &["--shard", "0/2"]);
     let (ok, _, stderr) = doublet(&["sweep-summary", out.to_str().unwrap()]);
     assert!(ok, "{stderr}");
-    let merged = read_json(&out.join("sweep_summary.json"));
+    let merged = common::read_json(&out.join("sweep_summary.json"));
     assert_eq!(merged["cases"].as_array().unwrap().len(), 5);
     // The merge equals an unsharded run.
     let whole = dir.join("whole");
     run_ok(&file, &whole, &[]);
-    let direct = read_json(&whole.join("sweep_summary.json"));
+    let direct = common::read_json(&whole.join("sweep_summary.json"));
     assert_eq!(merged["critical"], direct["critical"]);
     assert_eq!(merged["critical_overall"], direct["critical_overall"]);
     assert_eq!(merged["cases"], direct["cases"]);
@@ -183,7 +171,7 @@ fn shard_runs_the_odd_cases_and_the_shards_merge() {
 
 #[test]
 fn a_sweep_case_equals_a_plain_run() {
-    let dir = temp_dir("equal");
+    let dir = common::temp_dir("sweep", "equal");
     // Gust gradient (the fit is shared between cases).
     let file = dir.join("s.toml");
     std::fs::write(
@@ -328,7 +316,7 @@ fn shards_and_case_names() {
     assert_eq!(case_name("flow.mach", 0.25), "flow.mach=0.25");
     assert_eq!(case_name("x/../y", 1.0), "x_.._y=1");
     // --shard without a sweep is refused.
-    let dir = temp_dir("noshard");
+    let dir = common::temp_dir("sweep", "noshard");
     let file = dir.join("plain.toml");
     std::fs::write(&file, section("")).unwrap();
     let (ok, _, stderr) = doublet(&["run", file.to_str().unwrap(), "--shard", "0/2"]);

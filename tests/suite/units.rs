@@ -4,6 +4,7 @@
 //! 1e-9 after conversion, the load factor is the same number of g, and every label names the
 //! file's units.
 
+use crate::common;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
@@ -91,10 +92,6 @@ fn parse(text: &str) -> Scenario {
     scenario::parse(text, Path::new("goland_units.toml")).unwrap()
 }
 
-fn relative(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
-
 #[test]
 fn goland_in_inches_is_goland_in_metres() {
     let si = parse(&goland("SI", 1.0, 1.0, 1.0));
@@ -106,7 +103,7 @@ fn goland_in_inches_is_goland_in_metres() {
         flutter::analyse(&inch, None, false).unwrap(),
     );
     for (a, b) in fs.in_vacuo.iter().zip(&fi.in_vacuo) {
-        assert!(relative(*b, *a) < SAME, "in vacuo {a} vs {b}");
+        assert!(common::relative(*b, *a) < SAME, "in vacuo {a} vs {b}");
     }
     for (ms, mi) in [(&fs.eigen, &fi.eigen), (&fs.pk, &fi.pk)] {
         let (cs, ci) = (
@@ -114,8 +111,8 @@ fn goland_in_inches_is_goland_in_metres() {
             mi.as_ref().unwrap().flutter().unwrap(),
         );
         assert!(
-            relative(ci.airspeed * INCH, cs.airspeed) < SAME
-                && relative(ci.frequency, cs.frequency) < SAME,
+            common::relative(ci.airspeed * INCH, cs.airspeed) < SAME
+                && common::relative(ci.frequency, cs.frequency) < SAME,
             "SI {cs:?} vs in-lbf-s {ci:?}"
         );
     }
@@ -141,7 +138,7 @@ fn goland_in_inches_is_goland_in_metres() {
         let ((a, unit_si), (b, unit_in)) = (peak(&rs, name), peak(&ri, name));
         assert!(a.abs() > 0.0, "{name}: no response");
         assert!(
-            relative(b * factor, a) < SAME,
+            common::relative(b * factor, a) < SAME,
             "{name}: SI {a} {unit_si}, in-lbf-s {b} {unit_in}"
         );
         assert_eq!(unit_in, unit, "{name}");

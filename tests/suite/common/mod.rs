@@ -2,6 +2,9 @@
 #![allow(dead_code)]
 
 pub mod external;
+pub mod files;
+
+pub use files::{read_csv, read_json, temp_dir};
 
 use std::f64::consts::PI;
 
@@ -50,4 +53,9 @@ pub fn theodorsen_sears(k: f64) -> (Complex64, Complex64) {
 
 pub fn theodorsen(k: f64) -> Complex64 {
     theodorsen_sears(k).0
+}
+
+/// |a - b| / |b|.
+pub fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
 }
