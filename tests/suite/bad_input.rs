@@ -1,6 +1,7 @@
 //! Bad scenario input, one test per class: every error is a `ScenarioError` whose message
 //! names the file, the key, and says what is allowed. Nothing panics.
 
+use crate::common::Edit;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -44,7 +45,7 @@ fn edit(from: &str, to: &str) -> String {
         1,
         "`{from}` must occur once in VALID"
     );
-    VALID.replacen(from, to, 1)
+    VALID.edit_first(from, to)
 }
 
 /// Parses `text`, expects an error and returns it with its message.
@@ -231,7 +232,7 @@ fn zero_root_chord_is_an_error_but_a_pointed_tip_is_valid() {
             "CL = {cl} at k = {k}"
         );
     }
-    let heave = delta.replace("kind = \"control\"\nsurface = \"flap\"", "kind = \"heave\"");
+    let heave = delta.edit("kind = \"control\"\nsurface = \"flap\"", "kind = \"heave\"");
     let s = parse(&heave, Path::new(FILE)).expect("a pointed tip is valid");
     let cl = s.model.solve(0.3).loads[0].cl;
     assert!(
@@ -395,7 +396,7 @@ fn unknown_surface_and_control_surface_names() {
         &["unknown control surface `falp`", "defined: `flap`"],
     );
     // With no control surface at all.
-    let no_cs = VALID.replace(
+    let no_cs = VALID.edit(
         "[[control_surface]]\nname = \"flap\"\nsurface = \"wing\"\nspan = [0.4, 0.8]\nhinge_chord_fraction = 0.75\n",
         "",
     );
@@ -663,12 +664,8 @@ fn too_many_elements_are_rejected_before_any_allocation() {
     // error here (returned at once) shows the count is checked first.
     let start = std::time::Instant::now();
     let huge = edit("nchord = 4", "nchord = 10000")
-        .replacen("nspan = 5", "nspan = 10000", 1)
-        .replacen(
-            "hinge_chord_fraction = 0.75",
-            "hinge_chord_fraction = 0.5",
-            1,
-        );
+        .edit_first("nspan = 5", "nspan = 10000")
+        .edit_first("hinge_chord_fraction = 0.75", "hinge_chord_fraction = 0.5");
     assert_invalid(
         &huge,
         "surface",
@@ -676,12 +673,8 @@ fn too_many_elements_are_rejected_before_any_allocation() {
     );
     // Just over the limit: MAX_ELEMENTS / 2 + 1 strips of one element, mirrored.
     let over = edit("nchord = 4", "nchord = 2")
-        .replacen(
-            "hinge_chord_fraction = 0.75",
-            "hinge_chord_fraction = 0.5",
-            1,
-        )
-        .replacen("nspan = 5", &format!("nspan = {}", MAX_ELEMENTS / 4 + 1), 1);
+        .edit_first("hinge_chord_fraction = 0.75", "hinge_chord_fraction = 0.5")
+        .edit_first("nspan = 5", &format!("nspan = {}", MAX_ELEMENTS / 4 + 1));
     assert_invalid(&over, "surface", &[&format!("at most {MAX_ELEMENTS}")]);
     // Several surfaces each under the limit, over it together.
     let mut many = VALID.to_string();
@@ -774,10 +767,9 @@ fn other_invalid_values() {
         &["unknown value `sym`", "\"symmetric\", \"antisymmetric\""],
     );
     assert_invalid(
-        &edit("mirror = true", "mirror = false").replacen(
+        &edit("mirror = true", "mirror = false").edit_first(
             "moment_axis_x = 1.25",
             "moment_axis_x = 1.25\nsymmetry = \"antisymmetric\"",
-            1,
         ),
         "aero.symmetry",
         &["mirror = true"],
@@ -828,7 +820,7 @@ fn lengths_out_of_scale_or_degenerate() {
         "kind = \"control\"\nsurface = \"flap\"",
         "kind = \"gust\"\nx_gust = 1.7e308",
     )
-    .replacen("semichord = 1.0", "semichord = 0.5", 1);
+    .edit_first("semichord = 1.0", "semichord = 0.5");
     assert_invalid(&gust, "aero.mode[0].x_gust", &["within +-1e6"]);
     let pitch = edit(
         "kind = \"control\"\nsurface = \"flap\"",
@@ -895,11 +887,8 @@ fn lengths_out_of_scale_or_degenerate() {
     )
     .expect("large");
     parse(
-        &edit("root_chord = 2.5", "root_chord = 1e-5").replacen(
-            "tip_chord = 1.5",
-            "tip_chord = 0.0",
-            1,
-        ),
+        &edit("root_chord = 2.5", "root_chord = 1e-5")
+            .edit_first("tip_chord = 1.5", "tip_chord = 0.0"),
         Path::new(FILE),
     )
     .expect("small");

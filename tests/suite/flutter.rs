@@ -3,6 +3,7 @@
 //! determinant, bad `[flutter]` input is refused with the key named, and the CLI contract.
 
 use crate::common;
+use crate::common::Edit;
 use std::path::Path;
 use std::process::Command;
 
@@ -250,7 +251,7 @@ fn bad_flutter_input_is_refused() {
     .to_string();
     assert!(e.contains("speed") && e.contains("unknown field"), "{e}");
     // No [structure]: the aero-only scenario with a [flutter] table.
-    let aero_only = SECTION.split("[structure]").next().unwrap().replace(
+    let aero_only = SECTION.split("[structure]").next().unwrap().edit(
         "[aero]\nk = [0.0]\nmoment_axis_x = 0.2032\n",
         "[aero]\nk = [0.0]\nmoment_axis_x = 0.2032\n[[aero.mode]]\nname = \"heave\"\nkind = \"heave\"\n",
     );
@@ -386,8 +387,8 @@ fn goland_coarse_mesh_both_methods_agree() {
 #[test]
 fn flutter_needs_no_simulation_nor_airspeed() {
     let without = SECTION
-        .replace("airspeed = 50.0\n", "")
-        .replace("[simulation]\nduration = 0.1\ntime_step = 0.001\n", "");
+        .edit("airspeed = 50.0\n", "")
+        .edit("[simulation]\nduration = 0.1\ntime_step = 0.001\n", "");
     assert!(!without.contains("airspeed = ") && !without.contains("[simulation]"));
     let s = parse(&format!("{without}{FLUTTER}")).unwrap();
     assert!(s.run.is_none() && s.plant.is_some());
@@ -404,7 +405,7 @@ fn flutter_needs_no_simulation_nor_airspeed() {
     );
     let with_airspeed = parse(&format!(
         "{}{FLUTTER}",
-        without.replace("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
+        without.edit("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
     ))
     .unwrap();
     let err = with_airspeed.run_setup("export").unwrap_err().to_string();
@@ -445,7 +446,7 @@ fn flutter_needs_no_simulation_nor_airspeed() {
     // A [gust] asks for a run: without [simulation] the file is refused.
     let err = parse(&format!(
         "{}[gust]\nkind = \"sharp_edged\"\namplitude = 1.0\n",
-        without.replace("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
+        without.edit("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
     ))
     .err()
     .unwrap()

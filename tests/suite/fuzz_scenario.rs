@@ -7,6 +7,7 @@
 //!
 //! Every accepted scenario that is small enough to solve must give finite loads.
 
+use crate::common::Edit;
 use std::ops::Range;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
@@ -591,11 +592,7 @@ fn the_bases_are_valid_and_the_mutations_bite() {
 /// accurate (the paper's series alone overflows).
 #[test]
 fn sample_wing_at_high_reduced_frequency_solves_finitely() {
-    let s = parse(
-        &SAMPLE.replace("k = [0.0, 0.3]", "k = [8.0]"),
-        Path::new(FILE),
-    )
-    .unwrap();
+    let s = parse(&SAMPLE.edit("k = [0.0, 0.3]", "k = [8.0]"), Path::new(FILE)).unwrap();
     let cl = s.model.solve(8.0).loads[0].cl;
     assert!(cl.re.is_finite() && cl.im.is_finite(), "CL = {cl}");
 }
@@ -604,7 +601,7 @@ fn sample_wing_at_high_reduced_frequency_solves_finitely() {
 #[test]
 fn near_sonic_mach_solves_finitely() {
     let s = parse(
-        &SAMPLE.replace("mach = 0.6", "mach = 0.999999999"),
+        &SAMPLE.edit("mach = 0.6", "mach = 0.999999999"),
         Path::new(FILE),
     )
     .unwrap();

@@ -9,6 +9,7 @@
 //!   speed and frequency on each;
 //! - 3-D tip relief: doublet's flutter speed lies above strip theory's.
 
+use crate::common::Edit;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -177,10 +178,10 @@ fn doublet_flutter(nchord: usize, nspan: usize, density: f64) -> (f64, f64) {
         assert!(text.contains(from), "{from}");
     }
     let text = text
-        .replacen("nchord = 12", &format!("nchord = {nchord}"), 1)
-        .replacen("nspan = 40", &format!("nspan = {nspan}"), 1)
-        .replacen("density = 1.02", &format!("density = {density}"), 1)
-        .replacen("method = \"both\"", "method = \"pk\"", 1);
+        .edit_first("nchord = 12", &format!("nchord = {nchord}"))
+        .edit_first("nspan = 40", &format!("nspan = {nspan}"))
+        .edit_first("density = 1.02", &format!("density = {density}"))
+        .edit_first("method = \"both\"", "method = \"pk\"");
     let s = scenario::parse(&text, Path::new("goland.toml")).unwrap();
     let r = flutter::analyse(&s, None, false).unwrap();
     let c = r.flutter().expect("flutter in range");

@@ -9,6 +9,7 @@
 //! half's, copied element by element in code (a beam carries one surface).
 
 use crate::common;
+use crate::common::Edit;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
@@ -23,13 +24,6 @@ const IDENTITY: f64 = 1e-8;
 
 fn parse(text: &str, name: &str) -> Scenario {
     scenario::parse(text, Path::new(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
-}
-
-/// `text` with `from` replaced by `to`; panics when `from` is missing, so an edit cannot
-/// silently do nothing.
-fn edit(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "`{from}` not in the scenario");
-    text.replacen(from, to, 1)
 }
 
 /// Flutter speed and frequency of both methods, and the in-vacuo frequencies.
@@ -93,10 +87,10 @@ fn assert_same_half_wing_loads(mirrored: &Scenario, explicit: &Scenario) {
 /// The Goland wing of scenarios/goland_flutter.toml on a coarse mesh (4 x 8 per half).
 fn goland_text() -> String {
     let text = std::fs::read_to_string("scenarios/goland_flutter.toml").unwrap();
-    let text = edit(&text, "nchord = 12", "nchord = 4");
-    let text = edit(&text, "nspan = 40", "nspan = 8");
+    let text = text.edit_first("nchord = 12", "nchord = 4");
+    let text = text.edit_first("nspan = 40", "nspan = 8");
     // A short run with a gust for the loads.
-    let text = edit(&text, "duration = 2.0", "duration = 0.2");
+    let text = text.edit_first("duration = 2.0", "duration = 0.2");
     format!("{text}\n[gust]\nkind = \"one_minus_cosine\"\ngradient = 20.0\namplitude = 5.0\n")
 }
 
@@ -104,9 +98,8 @@ fn goland_text() -> String {
 fn goland_beam_mirrored_equals_two_surfaces() {
     let text = goland_text();
     let mirrored = parse(&text, "goland_mirrored.toml");
-    let two = edit(&text, "\nmirror = true", "\nmirror = false");
-    let two = edit(
-        &two,
+    let two = text.edit_first("\nmirror = true", "\nmirror = false");
+    let two = two.edit_first(
         "[aero]",
         "[[surface]]\nname = \"left\"\nroot_le = [0.0, -6.096]\nroot_chord = 1.8288\n\
          tip_le = [0.0, 0.0]\ntip_chord = 1.8288\nnchord = 4\nnspan = 8\n\n[aero]",
@@ -170,15 +163,14 @@ fn goland_beam_mirrored_equals_two_surfaces() {
 #[test]
 fn section_on_a_mirrored_wing_equals_two_surfaces() {
     let text = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap();
-    let text = edit(&text, "nchord = 8", "nchord = 4");
+    let text = text.edit_first("nchord = 8", "nchord = 4");
 
-    let text = edit(&text, "cg_x = 0.2032 ", "cg_x = 0.26 ");
-    let text = edit(&text, "duration = ", "duration = 0.3 #");
+    let text = text.edit_first("cg_x = 0.2032 ", "cg_x = 0.26 ");
+    let text = text.edit_first("duration = ", "duration = 0.3 #");
     let text = format!("{text}\n[flutter]\nairspeed_range = [20.0, 300.0]\nn_airspeeds = 29\n");
     let mirrored = parse(&text, "section_mirrored.toml");
-    let two = edit(&text, "\nmirror = true", "\nmirror = false");
-    let two = edit(
-        &two,
+    let two = text.edit_first("\nmirror = true", "\nmirror = false");
+    let two = two.edit_first(
         "[[control_surface]]",
         "[[surface]]\nname = \"left\"\nroot_le = [0.0, -0.8128]\nroot_chord = 0.4064\n\
          tip_le = [0.0, 0.0]\ntip_chord = 0.4064\nnchord = 4\nnspan = 20\n\n[[control_surface]]",

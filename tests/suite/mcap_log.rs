@@ -3,6 +3,7 @@
 //! equal to timeseries.csv, the summary, statistics, metadata and attachments.
 
 use crate::common;
+use crate::common::Edit;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::atomic::AtomicBool;
 
@@ -286,8 +287,8 @@ fn interrupted_run_leaves_finished_mcap() {
 fn unstable_flight_logs_a_flutter_warning() {
     let text = std::fs::read_to_string("scenarios/bact_section_gust.toml")
         .unwrap()
-        .replace("airspeed = 98.6 ", "airspeed = 260.0")
-        .replace("duration = 1.5 ", "duration = 0.2");
+        .edit("airspeed = 98.6 ", "airspeed = 260.0")
+        .edit("duration = 1.5 ", "duration = 0.2");
     let s = scenario::parse(&text, std::path::Path::new("scenarios/fast.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
     assert!(

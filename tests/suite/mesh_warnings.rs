@@ -4,6 +4,7 @@
 //! `run`, `flutter`, `export` and a sweep, and the bundled mesh gives none.
 
 use crate::common;
+use crate::common::Edit;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -15,7 +16,7 @@ fn scenario(dir: &Path, name: &str, wide: bool) -> PathBuf {
     let text = std::fs::read_to_string(Path::new("scenarios").join(name)).unwrap();
     assert!(text.contains("\nnchord = 8\n"));
     let text = if wide {
-        text.replacen("\nnchord = 8\n", "\nnchord = 40\n", 1)
+        text.edit_first("\nnchord = 8\n", "\nnchord = 40\n")
     } else {
         text
     };

@@ -3,6 +3,7 @@
 //! the static aeroelastic solution, and bad input gives clear errors.
 
 use crate::common;
+use crate::common::Edit;
 use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
@@ -88,7 +89,7 @@ width = 0.1
 "#;
 
 fn with_damping(text: String, zeta: f64) -> String {
-    text.replace("DAMPING", &zeta.to_string())
+    text.edit("DAMPING", &zeta.to_string())
 }
 
 fn matrix(v: &serde_json::Value) -> DMatrix<f64> {
@@ -213,9 +214,9 @@ fn model_json_reproduces_the_timeseries() {
 #[test]
 fn first_order_actuator_and_sharp_gust_are_consistent() {
     let text = with_damping(scenario(GUST), 0.02)
-        .replace("order = 2", "order = 1")
-        .replace("damping = 0.7\n", "")
-        .replace(
+        .edit("order = 2", "order = 1")
+        .edit("damping = 0.7\n", "")
+        .edit(
             "kind = \"one_minus_cosine\"\ngradient = 9.0\namplitude = 10.0",
             "kind = \"sharp_edged\"\namplitude = 5.0\nramp = 0.5",
         );
@@ -227,7 +228,7 @@ fn first_order_actuator_and_sharp_gust_are_consistent() {
 /// reproduce the log too, and the filtered gust velocity is an output.
 #[test]
 fn dryden_turbulence_is_consistent() {
-    let text = with_damping(scenario(GUST), 0.02).replace(
+    let text = with_damping(scenario(GUST), 0.02).edit(
         "kind = \"one_minus_cosine\"\ngradient = 9.0\namplitude = 10.0",
         "kind = \"dryden\"\nintensity = 3.0\nscale = 50.0\nseed = 7",
     );
@@ -427,28 +428,27 @@ fn bad_input_is_named() {
         (sim("1.0", "2.0"), "`simulation.time_step`", "exceeds"),
         (sim("1.0", "1e-9"), "`simulation.time_step`", "at most"),
         (
-            sim("1.0", "0.001").replace("mach = 0.3", "mach = 1.2"),
+            sim("1.0", "0.001").edit("mach = 0.3", "mach = 1.2"),
             "`flow.mach`",
             "subsonic",
         ),
         (
-            sim("1.0", "0.001").replace("mass = 88.0\n", ""),
+            sim("1.0", "0.001").edit("mass = 88.0\n", ""),
             "`structure.mass`",
             "missing field `mass`",
         ),
         (
-            sim("1.0", "0.001").replace("kind = \"section\"", "kind = \"sectoin\""),
+            sim("1.0", "0.001").edit("kind = \"section\"", "kind = \"sectoin\""),
             "`structure.kind`",
             "allowed: section",
         ),
         (
-            sim("1.0", "0.001")
-                .replace("pitch_frequency = 5.2", "pitch_frequency = 5.2\nspring = 1"),
+            sim("1.0", "0.001").edit("pitch_frequency = 5.2", "pitch_frequency = 5.2\nspring = 1"),
             "`structure.spring`",
             "unknown field",
         ),
         (
-            sim("1.0", "0.001").replace("density = 0.909", "density = -1.0"),
+            sim("1.0", "0.001").edit("density = 0.909", "density = -1.0"),
             "`flight.density`",
             "> 0",
         ),
@@ -459,7 +459,7 @@ fn bad_input_is_named() {
             "allowed: `flap`",
         ),
         (
-            sim("1.0", "0.001").replace("order = 2", "order = 3"),
+            sim("1.0", "0.001").edit("order = 2", "order = 3"),
             "`actuator[0].order`",
             "1 or 2",
         ),

@@ -1,6 +1,7 @@
 //! Displacement outputs of the structure in the state space: point deflections (Σ w_j q_j)
 //! and the beam's tip twist, checked against the mode shapes they come from.
 
+use crate::common::Edit;
 use std::path::Path;
 
 use doublet::run::build_model;
@@ -36,9 +37,9 @@ fn unit(ss: &StateSpace, name: &str) -> String {
 fn beam_tip_twist_and_deflections_follow_the_mode_shapes() {
     let text = std::fs::read_to_string("scenarios/goland_flutter.toml")
         .unwrap()
-        .replace("nchord = 12", "nchord = 3")
-        .replace("nspan = 40", "nspan = 10")
-        .replace("n_lags = 6", "n_lags = 2");
+        .edit("nchord = 12", "nchord = 3")
+        .edit("nspan = 40", "nspan = 10")
+        .edit("n_lags = 6", "n_lags = 2");
     let s = parse(&text, Path::new("scenarios/goland_flutter.toml")).unwrap();
     let (ss, _) = build_model(&s, false).unwrap();
     let chord = 1.8288;
@@ -76,7 +77,7 @@ fn beam_tip_twist_and_deflections_follow_the_mode_shapes() {
 fn section_cg_deflection_is_plunge_minus_pitch_arm() {
     let text = std::fs::read_to_string("scenarios/bact_section_gust.toml")
         .unwrap()
-        .replace("cg_x = 0.2032", "cg_x = 0.2232");
+        .edit("cg_x = 0.2032", "cg_x = 0.2232");
     let s = parse(&text, Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let (ss, _) = build_model(&s, false).unwrap();
     let (cg, plunge, pitch) = (

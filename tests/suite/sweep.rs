@@ -2,6 +2,7 @@
 //! the merge command, validation of `[sweep]`, and that a case equals a plain run.
 
 use crate::common;
+use crate::common::Edit;
 use std::path::Path;
 use std::process::Command;
 
@@ -13,7 +14,7 @@ fn section(extra: &str) -> String {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/bact_section_gust.toml"),
     )
     .unwrap();
-    let base = base.replace("duration = 1.5 ", "duration = 0.4 ");
+    let base = base.edit("duration = 1.5 ", "duration = 0.4 ");
     assert!(base.contains("duration = 0.4 "));
     format!("{base}\n{extra}")
 }
@@ -182,7 +183,7 @@ fn a_sweep_case_equals_a_plain_run() {
     let out = dir.join("out");
     run_ok(&file, &out, &[]);
     let plain = dir.join("plain.toml");
-    let text = section("").replace("gradient = 9.0 ", "gradient = 30.0 ");
+    let text = section("").edit("gradient = 9.0 ", "gradient = 30.0 ");
     assert!(text.contains("gradient = 30.0 "));
     std::fs::write(&plain, text).unwrap();
     let plain_out = dir.join("plain_out");
@@ -201,7 +202,7 @@ fn a_sweep_case_equals_a_plain_run() {
     let stdout = run_ok(&file, &out, &[]);
     assert!(stdout.contains("2 ran (2 GAF fits)"), "{stdout}");
     let plain = dir.join("plain_m.toml");
-    let text = section("").replace("mach = 0.3", "mach = 0.5");
+    let text = section("").edit("mach = 0.3", "mach = 0.5");
     std::fs::write(&plain, text).unwrap();
     let plain_out = dir.join("plain_m_out");
     run_ok(&plain, &plain_out, &[]);

@@ -10,6 +10,7 @@
 //! of them (or a fit too coarse for the gust) shows as a difference in lift(t) and the root
 //! bending moment(t).
 
+use crate::common::Edit;
 use std::f64::consts::PI;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -44,7 +45,7 @@ fn scenario_text() -> String {
             out.contains(from),
             "the bundled scenario changed: no `{from}`"
         );
-        out = out.replace(from, to);
+        out = out.edit(from, to);
     }
     out
 }

@@ -2,6 +2,7 @@
 //! the state space's loads, a held flap deflection settles on the steady DPM pressures, and
 //! the drawn deflection is the modal sum at the structural points.
 
+use crate::common::Edit;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
@@ -98,11 +99,11 @@ fn element_pressures_integrate_to_the_lift_output() {
 fn held_flap_settles_on_the_steady_dpm_pressures() {
     let text = std::fs::read_to_string("scenarios/bact_section_gust.toml")
         .unwrap()
-        .replace("plunge_frequency = 3.33", "plunge_frequency = 400.0")
-        .replace("pitch_frequency = 5.20", "pitch_frequency = 600.0")
-        .replace("plunge_damping_ratio = 0.02", "plunge_damping_ratio = 0.7")
-        .replace("pitch_damping_ratio = 0.02", "pitch_damping_ratio = 0.7")
-        .replace(
+        .edit("plunge_frequency = 3.33", "plunge_frequency = 400.0")
+        .edit("pitch_frequency = 5.20", "pitch_frequency = 600.0")
+        .edit("plunge_damping_ratio = 0.02", "plunge_damping_ratio = 0.7")
+        .edit("pitch_damping_ratio = 0.02", "pitch_damping_ratio = 0.7")
+        .edit(
             "[gust]\nkind = \"one_minus_cosine\"\ngradient = 9.0             # H, m (the shortest CS-25 gust: 2H/U = 0.18 s)\nalleviation_factor = 1.0   # F_g; the amplitude U_ds follows CS 25.341(a)(4) at [flight] altitude\n",
             "[[command]]\nsurface = \"flap\"\nkind = \"step\"\namplitude = 0.01\nstart = 0.0\n",
         );

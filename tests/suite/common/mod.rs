@@ -59,3 +59,24 @@ pub fn theodorsen(k: f64) -> Complex64 {
 pub fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// Guarded edits of scenario text: the text to replace must be there, so that an edit cannot
+/// silently do nothing when a bundled scenario changes.
+pub trait Edit {
+    /// Every occurrence of `from` replaced by `to`.
+    fn edit(&self, from: &str, to: &str) -> String;
+    /// The first occurrence of `from` replaced by `to`.
+    fn edit_first(&self, from: &str, to: &str) -> String;
+}
+
+impl Edit for str {
+    fn edit(&self, from: &str, to: &str) -> String {
+        assert!(self.contains(from), "`{from}` is not in the scenario text");
+        self.replace(from, to)
+    }
+
+    fn edit_first(&self, from: &str, to: &str) -> String {
+        assert!(self.contains(from), "`{from}` is not in the scenario text");
+        self.replacen(from, to, 1)
+    }
+}
