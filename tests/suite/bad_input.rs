@@ -1,11 +1,12 @@
 //! Bad scenario input, one test per class: every error is a `ScenarioError` whose message
 //! names the file, the key, and says what is allowed. Nothing panics.
 
-use crate::common::Edit;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use doublet::scenario::{MAX_ELEMENTS, ScenarioError, load, parse};
+
+use crate::common::Edit;
 
 /// The contract's sample scenario: 4 x 5 elements on a mirrored wing, a flap over span
 /// fractions [0.4, 0.8] aft of 0.75 chord.

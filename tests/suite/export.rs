@@ -10,7 +10,6 @@ use std::process::Command;
 use std::sync::OnceLock;
 use std::sync::atomic::AtomicBool;
 
-use crate::common::external::{run_checked, tool_or_skip};
 use doublet::export::reduce::{
     self, balanced_truncation, frequency_response, gramians, lyapunov, lyapunov_residual,
     modal_truncation, sigma_max,
@@ -21,6 +20,8 @@ use doublet::scenario::{self, Scenario};
 use doublet::statespace::StateSpace;
 use nalgebra::DMatrix;
 use serde_json::Value;
+
+use crate::common::external::{run_checked, tool_or_skip};
 
 const SCENARIO: &str = "scenarios/bact_section_gust.toml";
 

@@ -2,8 +2,6 @@
 //! tend to the in-vacuo structure at low airspeed, the p-k root solves the flutter
 //! determinant, bad `[flutter]` input is refused with the key named, and the CLI contract.
 
-use crate::common;
-use crate::common::Edit;
 use std::path::Path;
 use std::process::Command;
 
@@ -11,6 +9,9 @@ use doublet::aero::gaf;
 use doublet::flutter::{self, pk::PkModel};
 use doublet::scenario;
 use num_complex::Complex64;
+
+use crate::common;
+use crate::common::Edit;
 
 /// The BACT-like section of scenarios/bact_section_gust.toml, cg moved aft to 0.26 m (28 %
 /// of the chord behind the elastic axis at mid-chord), no structural damping, a coarse mesh

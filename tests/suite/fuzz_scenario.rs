@@ -7,7 +7,6 @@
 //!
 //! Every accepted scenario that is small enough to solve must give finite loads.
 
-use crate::common::Edit;
 use std::ops::Range;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
@@ -15,6 +14,8 @@ use std::path::Path;
 use doublet::scenario::{MAX_ELEMENTS, parse};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
+
+use crate::common::Edit;
 
 /// Mutated scenarios with more elements than this are parsed but not solved (debug-mode
 /// speed: the AIC has n² entries).

@@ -11,13 +11,13 @@
 //! is the committed `examples/gla/gla_gain.json` and the committed closed-loop scenario gives
 //! the same response.
 
-use crate::common;
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
 use serde_json::Value;
 
+use crate::common;
 use crate::common::external::{run_checked, tool_or_skip};
 
 /// The flap budget the design uses (`--flap-limit-deg` default), deg.

@@ -9,7 +9,6 @@
 //!   speed and frequency on each;
 //! - 3-D tip relief: doublet's flutter speed lies above strip theory's.
 
-use crate::common::Edit;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -20,6 +19,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use crate::common;
+use crate::common::Edit;
 
 /// The Goland beam of scenarios/goland_flutter.toml (SI): semispan 6.096 m, chord 1.8288 m,
 /// elastic axis at 33 % chord, cg 10 % chord behind it, I about the elastic axis.

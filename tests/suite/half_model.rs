@@ -8,8 +8,6 @@
 //! structure then describes both halves. For the beam the left half's shapes are the right
 //! half's, copied element by element in code (a beam carries one surface).
 
-use crate::common;
-use crate::common::Edit;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
@@ -17,6 +15,9 @@ use doublet::flutter;
 use doublet::run;
 use doublet::scenario::{self, Scenario};
 use doublet::structure::{ModeShape, aero_mode};
+
+use crate::common;
+use crate::common::Edit;
 
 /// 1e-8: the flutter points are found by bisection on each model, which follow the same path
 /// while the GAFs agree (to the DPM's round-off, 1e-12) and stop at the same tolerance.

@@ -23,11 +23,11 @@ use std::path::Path;
 
 use num_complex::Complex64;
 
-use crate::common::*;
-
 use doublet::aero::gaf;
 use doublet::rfa::{self, Samples};
 use doublet::scenario::parse;
+
+use crate::common::*;
 
 /// Upper limit and step of the reference quadratures.
 const K_MAX: f64 = 20.0;

@@ -2,8 +2,6 @@
 //! topic and schema, one message per topic per output time step, increasing log times, values
 //! equal to timeseries.csv, the summary, statistics, metadata and attachments.
 
-use crate::common;
-use crate::common::Edit;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::atomic::AtomicBool;
 
@@ -12,6 +10,9 @@ use doublet::log::mcap::{TF, WING};
 use doublet::output::run::write_files;
 use doublet::run::simulate;
 use doublet::scenario;
+
+use crate::common;
+use crate::common::Edit;
 
 /// The topic a timeseries.csv column belongs to in the bundled section scenario.
 fn expected_topic(column: &str) -> &'static str {

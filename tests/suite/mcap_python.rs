@@ -6,10 +6,11 @@
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
-use crate::common::external::{run_checked, tool_or_skip};
 use doublet::output::run::write_files;
 use doublet::run::simulate;
 use doublet::scenario;
+
+use crate::common::external::{run_checked, tool_or_skip};
 
 #[test]
 fn python_mcap_reader_accepts_run_mcap() {

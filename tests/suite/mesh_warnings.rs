@@ -3,10 +3,11 @@
 //! (40 chordwise elements instead of 8) give the wide-element warning from `aero`, `fit`,
 //! `run`, `flutter`, `export` and a sweep, and the bundled mesh gives none.
 
-use crate::common;
-use crate::common::Edit;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use crate::common;
+use crate::common::Edit;
 
 const WIDE: &str = "times wider than long";
 

@@ -6,17 +6,18 @@
 //! clearly that it was skipped.
 #![cfg(feature = "rerun")]
 
-use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
-use crate::common::external::{run_checked, tool_or_skip};
 use doublet::log::rerun::{RerunTarget, record};
 use doublet::log::wing::{self, WingFrames};
 use doublet::output::run::write_files;
 use doublet::run::{RunResult, simulate};
 use doublet::scenario::{self, Scenario};
+
+use crate::common;
+use crate::common::external::{run_checked, tool_or_skip};
 
 /// The bundled scenario's run and its wing frames (it logs the wing by default).
 fn bundled() -> (Scenario, RunResult, WingFrames) {

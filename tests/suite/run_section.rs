@@ -2,8 +2,6 @@
 //! the zero-order-hold integration converges like RK4 towards it, a control step settles on
 //! the static aeroelastic solution, and bad input gives clear errors.
 
-use crate::common;
-use crate::common::Edit;
 use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
@@ -16,6 +14,9 @@ use doublet::output::run::write_files;
 use doublet::run::{build_model, inputs_at, simulate};
 use doublet::scenario::{ScenarioError, parse};
 use doublet::sim::integrate::{rk4_step, zero_order_hold};
+
+use crate::common;
+use crate::common::Edit;
 
 /// A small BACT-like section (4 x 8 elements per half wing) with a flap, a gust and a
 /// flap command; `extra` replaces the default [simulation], [gust] and [[command]] tables.

@@ -3,12 +3,13 @@
 //! Goland wing's coupled bending-torsion frequencies against the exact solution of the beam
 //! equations, and the shapes carried to the aerodynamic points.
 
-use crate::common;
 use doublet::geometry::{Mesh, SurfaceSpec, uniform_divisions};
 use doublet::numerics::generalized_eigen;
 use doublet::structure::beam::{self, Beam, BeamInput, Profile};
 use doublet::structure::{ModeShape, StructuralModel};
 use nalgebra::DMatrix;
+
+use crate::common;
 
 /// β_n L of a clamped-free Euler-Bernoulli beam (roots of cos βL cosh βL = −1; Blevins,
 /// *Formulas for Natural Frequency and Mode Shape*, 1979, clamped-free beam).

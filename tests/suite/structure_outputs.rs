@@ -1,12 +1,13 @@
 //! Displacement outputs of the structure in the state space: point deflections (Σ w_j q_j)
 //! and the beam's tip twist, checked against the mode shapes they come from.
 
-use crate::common::Edit;
 use std::path::Path;
 
 use doublet::run::build_model;
 use doublet::scenario::parse;
 use doublet::statespace::StateSpace;
+
+use crate::common::Edit;
 
 /// The C and D rows of an output, as one vector over [states, inputs].
 fn row(ss: &StateSpace, name: &str) -> Vec<f64> {

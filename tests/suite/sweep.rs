@@ -1,12 +1,13 @@
 //! `doublet run` sweeps: case folders, the sweep summary and its critical cases, `--shard`,
 //! the merge command, validation of `[sweep]`, and that a case equals a plain run.
 
-use crate::common;
-use crate::common::Edit;
 use std::path::Path;
 use std::process::Command;
 
 use doublet::sweep::{self, case_name, parse_shard};
+
+use crate::common;
+use crate::common::Edit;
 
 /// The bundled section scenario, shortened to 0.4 s, with `extra` appended.
 fn section(extra: &str) -> String {

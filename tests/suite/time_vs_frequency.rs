@@ -10,7 +10,6 @@
 //! of them (or a fit too coarse for the gust) shows as a difference in lift(t) and the root
 //! bending moment(t).
 
-use crate::common::Edit;
 use std::f64::consts::PI;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -23,6 +22,8 @@ use doublet::aero::gaf::{self, GafLayout};
 use doublet::run::simulate;
 use doublet::scenario::parse;
 use doublet::sim::gust::Gust;
+
+use crate::common::Edit;
 
 /// The bundled `bact_section_gust` (8 x 20 elements per half wing, Roger fit with 4 lags
 /// over k <= 2, as bundled), with three changes: structural damping raised from 2 % to 8 %

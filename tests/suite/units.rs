@@ -4,13 +4,14 @@
 //! 1e-9 after conversion, the load factor is the same number of g, and every label names the
 //! file's units.
 
-use crate::common;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use doublet::flutter;
 use doublet::run;
 use doublet::scenario::{self, Scenario};
+
+use crate::common;
 
 /// 1 in in m and 1 lbf in N (exact by definition).
 const INCH: f64 = 0.0254;

@@ -2,13 +2,14 @@
 //! the state space's loads, a held flap deflection settles on the steady DPM pressures, and
 //! the drawn deflection is the modal sum at the structural points.
 
-use crate::common::Edit;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use doublet::log::wing::{frame_steps, frames, pressure_colour};
 use doublet::run::simulate;
 use doublet::scenario::{self, Scenario};
+
+use crate::common::Edit;
 
 fn bundled() -> Scenario {
     scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap()
