@@ -284,10 +284,11 @@ pub fn simulate_with_fit(
         ));
     }
     // The flutter of [flutter] from this run's GAF samples and fit: no second DPM sweep.
-    let flutter = scenario
-        .flutter
-        .as_ref()
-        .map(|_| crate::flutter::analyse_fitted(scenario, &fit).map_err(|e| format!("{e:#}")));
+    let flutter = scenario.flutter.as_ref().map(|settings| {
+        let case = scenario.flutter_case().map_err(|e| e.to_string())?;
+        crate::flutter::analyse_fitted(&case, settings, &fit)
+            .map_err(|e| format!("{}: {e:#}", scenario.file.display()))
+    });
     Ok(RunResult {
         flutter,
         model,

@@ -14,9 +14,10 @@ use crate::geometry::{ControlSurface, FRACTION_TOLERANCE, Mesh, SurfaceSpec, uni
 use crate::rfa::settings::{EntryWeight, LagChoice, LagRule, MAX_LAGS, RfaSettings, Weighting};
 use crate::sim::command::{Command, CommandError, CommandInput};
 use crate::sim::gust::{Gust, GustInput};
+pub use crate::statespace::Plant;
 use crate::statespace::feedback::GainFile;
 use crate::statespace::{Actuator, ActuatorDynamics, Flight, GUST_COLUMN};
-use crate::structure::{self, StructuralModel};
+use crate::structure;
 use crate::units::UnitSystem;
 
 /// The largest model accepted: the dense complex AIC of n elements takes 16 n² bytes
@@ -316,6 +317,38 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// What `doublet flutter` solves, as plain values ([`crate::flutter::FlutterCase`]).
+    pub fn flutter_case(&self) -> Result<crate::flutter::FlutterCase<'_>, ScenarioError> {
+        let (Some(plant), Some(density)) = (&self.plant, self.air_density) else {
+            return Err(ScenarioError::Invalid {
+                file: self.file.clone(),
+                key: "structure".into(),
+                message: "missing: `doublet flutter` needs a [structure] table and [flight] \
+                          (density)"
+                    .into(),
+            });
+        };
+        Ok(crate::flutter::FlutterCase {
+            model: &self.model,
+            rfa: &self.rfa,
+            plant,
+            density,
+            semichord: self.semichord,
+            units: self.units,
+        })
+    }
+
+    /// The `[flutter]` table, or an error naming it.
+    pub fn flutter_settings(&self) -> Result<&crate::flutter::FlutterSettings, ScenarioError> {
+        self.flutter.as_ref().ok_or_else(|| ScenarioError::Invalid {
+            file: self.file.clone(),
+            key: "flutter".into(),
+            message: "missing: add a [flutter] table with airspeeds = [..] or airspeed_range = \
+                      [lo, hi]"
+                .into(),
+        })
+    }
+
     /// The plant and the `doublet run` tables, or an error naming the missing key and what
     /// the command needs (`command`: the command's name, for the message).
     pub fn run_setup(&self, command: &str) -> Result<(&Plant, &RunSetup), ScenarioError> {
@@ -336,17 +369,6 @@ impl Scenario {
             message: format!("{message}; `doublet {command}` needs them"),
         })
     }
-}
-
-/// The aeroelastic plant of a scenario with a `[structure]` table: the structure and the
-/// actuated control surfaces whose generalized forces the GAF columns give (SI units).
-#[derive(Debug, Clone)]
-pub struct Plant {
-    pub structure: StructuralModel,
-    /// `ξ_j = scales[j] q_j`: the aero coordinate of each structural coordinate.
-    pub scales: Vec<f64>,
-    /// In the order of the aero control modes (after the structural modes).
-    pub actuators: Vec<Actuator>,
 }
 
 /// The validated `doublet run` tables (SI units).

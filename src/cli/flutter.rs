@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use anyhow::Context;
 use doublet::flutter::analyse;
 use doublet::output::flutter::{table, to_json, write_files};
 use doublet::scenario;
@@ -13,7 +14,10 @@ pub fn command(
     no_files: bool,
 ) -> anyhow::Result<()> {
     let scenario = scenario::load(file)?;
-    let result = analyse(&scenario, None, !json)?;
+    let settings = scenario.flutter_settings()?;
+    let case = scenario.flutter_case()?;
+    let result =
+        analyse(&case, settings, !json).with_context(|| scenario.file.display().to_string())?;
     super::warn(&result.warnings);
     let value = to_json(&scenario, &result);
     if !no_files {

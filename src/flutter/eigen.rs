@@ -12,33 +12,28 @@
 
 use num_complex::Complex64;
 
+use super::FlutterCase;
 use super::{Branch, Crossing, MethodResult, bisect, damping_of, substeps};
 use crate::rfa::Fit;
-use crate::scenario::{Plant, Scenario};
 use crate::statespace::{self, Flight};
 
 /// The eigenvalues of A at airspeed u (1/s).
-pub fn roots_at(
-    scenario: &Scenario,
-    plant: &Plant,
-    density: f64,
-    fit: &Fit,
-    u: f64,
-) -> Result<Vec<Complex64>, String> {
+pub fn roots_at(case: &FlutterCase, fit: &Fit, u: f64) -> Result<Vec<Complex64>, String> {
+    let plant = case.plant;
     // The altitude only sets the CS-25 gust velocity and the logs; A does not depend on it.
     let flight = Flight {
         airspeed: u,
-        density,
+        density: case.density,
         altitude: 0.0,
     };
     let model = statespace::assemble(
         &plant.structure,
         &plant.actuators,
         fit,
-        scenario.semichord,
+        case.semichord,
         &plant.scales,
         &flight,
-        scenario.units,
+        case.units,
     )?;
     Ok(model.a.complex_eigenvalues().iter().copied().collect())
 }
@@ -118,15 +113,13 @@ fn advance(
 
 /// Tracks the structural branches over the airspeeds and finds the crossings.
 pub fn solve(
-    scenario: &Scenario,
-    plant: &Plant,
-    density: f64,
+    case: &FlutterCase,
     fit: &Fit,
     airspeeds: &[f64],
     in_vacuo: &[f64],
 ) -> Result<MethodResult, String> {
-    let solve = |u: f64| roots_at(scenario, plant, density, fit, u);
-    track_branches(&solve, airspeeds, in_vacuo, &plant.structure.names)
+    let solve = |u: f64| roots_at(case, fit, u);
+    track_branches(&solve, airspeeds, in_vacuo, &case.plant.structure.names)
 }
 
 /// The tracking and bisection of [`solve`], for any root solver (also used by [`super::pk`]'s

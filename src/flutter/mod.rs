@@ -21,9 +21,11 @@ pub mod pk;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use crate::aero::resolution;
+use crate::aero::{AeroModel, resolution};
 use crate::numerics::generalized_eigen;
-use crate::scenario::Scenario;
+use crate::rfa::settings::RfaSettings;
+use crate::statespace::Plant;
+use crate::units::UnitSystem;
 
 /// Largest number of airspeeds in `[flutter]`.
 pub const MAX_AIRSPEEDS: usize = 2000;
@@ -176,35 +178,48 @@ impl FlutterResult {
     }
 }
 
-/// Solves the scenario's `[flutter]` table (or `settings`, when given, overriding it): the
-/// GAF over the `[rfa]` k (and the `[flutter] k`, when it differs) and Roger's fit for the
-/// eigen method.
-pub fn analyse(
-    scenario: &Scenario,
-    settings: Option<&FlutterSettings>,
-    progress: bool,
-) -> anyhow::Result<FlutterResult> {
-    let settings = settings_of(scenario, settings)?;
-    let file = scenario.file.display();
-    let rfa_k = scenario.rfa.k_samples();
-    let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
-    let samples = (settings.method.eigen() || pk_k == rfa_k).then(|| {
-        crate::rfa::Samples::from_gaf(&crate::aero::gaf::sweep(&scenario.model, &rfa_k, progress))
-    });
-    let fit = match (&samples, settings.method.eigen()) {
-        (Some(s), true) => {
-            Some(crate::rfa::fit(s, &scenario.rfa).map_err(|e| anyhow::anyhow!("{file}: {e}"))?)
-        }
-        _ => None,
-    };
-    solve(scenario, settings, samples.as_ref(), fit.as_ref(), progress)
+/// The aeroelastic system of `doublet flutter`, as plain values: the DPM model (mesh, modes,
+/// Mach), the `[rfa]` settings (its k samples and Roger fit), the plant, the air density and
+/// the units ([`crate::scenario::Scenario::flutter_case`] builds it from a scenario file).
+#[derive(Debug, Clone, Copy)]
+pub struct FlutterCase<'a> {
+    pub model: &'a AeroModel,
+    pub rfa: &'a RfaSettings,
+    pub plant: &'a Plant,
+    /// ρ, in the case's units.
+    pub density: f64,
+    /// b, in the case's length unit.
+    pub semichord: f64,
+    pub units: UnitSystem,
 }
 
-/// [`analyse`] on the scenario's own Roger fit (`doublet run`'s, of the `[rfa]` k samples it
+/// Solves the flutter problem over `settings`: the GAF over the `[rfa]` k (and the
+/// `[flutter] k`, when it differs) and Roger's fit for the eigen method.
+pub fn analyse(
+    case: &FlutterCase,
+    settings: &FlutterSettings,
+    progress: bool,
+) -> anyhow::Result<FlutterResult> {
+    let rfa_k = case.rfa.k_samples();
+    let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
+    let samples = (settings.method.eigen() || pk_k == rfa_k).then(|| {
+        crate::rfa::Samples::from_gaf(&crate::aero::gaf::sweep(case.model, &rfa_k, progress))
+    });
+    let fit = match (&samples, settings.method.eigen()) {
+        (Some(s), true) => Some(crate::rfa::fit(s, case.rfa)?),
+        _ => None,
+    };
+    solve(case, settings, samples.as_ref(), fit.as_ref(), progress)
+}
+
+/// [`analyse`] on the case's own Roger fit (`doublet run`'s, of the `[rfa]` k samples it
 /// holds): no DPM solve but for a `[flutter] k` list of its own.
-pub fn analyse_fitted(scenario: &Scenario, fit: &crate::rfa::Fit) -> anyhow::Result<FlutterResult> {
-    let settings = settings_of(scenario, None)?;
-    solve(scenario, settings, Some(&fit.samples), Some(fit), false)
+pub fn analyse_fitted(
+    case: &FlutterCase,
+    settings: &FlutterSettings,
+    fit: &crate::rfa::Fit,
+) -> anyhow::Result<FlutterResult> {
+    solve(case, settings, Some(&fit.samples), Some(fit), false)
 }
 
 /// Adds a warning unless it is there already (the mesh's warnings reach the result through
@@ -215,44 +230,24 @@ fn push_once(warnings: &mut Vec<String>, w: &str) {
     }
 }
 
-/// The settings to solve: `settings`, else the scenario's `[flutter]` table.
-fn settings_of<'a>(
-    scenario: &'a Scenario,
-    settings: Option<&'a FlutterSettings>,
-) -> anyhow::Result<&'a FlutterSettings> {
-    let file = scenario.file.display();
-    let Some(settings) = settings.or(scenario.flutter.as_ref()) else {
-        anyhow::bail!(
-            "{file}: `flutter`: missing: add a [flutter] table with airspeeds = [..] or airspeed_range = [lo, hi]"
-        );
-    };
-    if settings.airspeeds.is_empty() || settings.airspeeds.iter().any(|u| u.is_nan() || *u <= 0.0) {
-        anyhow::bail!("{file}: `flutter.airspeeds`: give airspeeds > 0 (true airspeeds)");
-    }
-    Ok(settings)
-}
-
 /// Both methods from the GAF samples at the `[rfa]` k (`rfa_samples`; needed by the eigen
 /// method and by p-k on the same k) and their fit (eigen method).
 fn solve(
-    scenario: &Scenario,
+    case: &FlutterCase,
     settings: &FlutterSettings,
     rfa_samples: Option<&crate::rfa::Samples>,
     fit: Option<&crate::rfa::Fit>,
     progress: bool,
 ) -> anyhow::Result<FlutterResult> {
-    let file = scenario.file.display();
-    let (Some(plant), Some(density)) = (&scenario.plant, scenario.air_density) else {
-        anyhow::bail!(
-            "{file}: `structure`: missing: `doublet flutter` needs a [structure] table and [flight] (density)"
-        );
-    };
-    let (in_vacuo, _) = in_vacuo(&plant.structure.mass, &plant.structure.stiffness)
-        .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+    if settings.airspeeds.is_empty() || settings.airspeeds.iter().any(|u| u.is_nan() || *u <= 0.0) {
+        anyhow::bail!("`flutter.airspeeds`: give airspeeds > 0 (true airspeeds)");
+    }
+    let (plant, density) = (case.plant, case.density);
+    let (in_vacuo, _) = in_vacuo(&plant.structure.mass, &plant.structure.stiffness)?;
     let mut result = FlutterResult {
         settings: settings.clone(),
         density,
-        mach: scenario.model.mach,
+        mach: case.model.mach,
         in_vacuo: in_vacuo.clone(),
         names: plant.structure.names.clone(),
         eigen: None,
@@ -262,29 +257,22 @@ fn solve(
         pk_k: Vec::new(),
         warnings: Vec::new(),
     };
-    let rfa_k = scenario.rfa.k_samples();
+    let rfa_k = case.rfa.k_samples();
     let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
     if rfa_samples.is_some() {
-        for w in resolution::mesh_warnings(&scenario.model.mesh, &rfa_k) {
+        for w in resolution::mesh_warnings(&case.model.mesh, &rfa_k) {
             push_once(&mut result.warnings, &w);
         }
     }
     if settings.method.eigen() {
-        let fit = fit.ok_or_else(|| anyhow::anyhow!("{file}: the eigen method needs the fit"))?;
+        let fit = fit.ok_or_else(|| anyhow::anyhow!("the eigen method needs the fit"))?;
         result.fit_error = Some((fit.overall.max_rel, fit.overall.rms_rel));
         result.lags = fit.lags.clone();
         for w in &fit.warnings {
             push_once(&mut result.warnings, w);
         }
-        let r = eigen::solve(
-            scenario,
-            plant,
-            density,
-            fit,
-            &settings.airspeeds,
-            &in_vacuo,
-        )
-        .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        let r =
+            eigen::solve(case, fit, &settings.airspeeds, &in_vacuo).map_err(anyhow::Error::msg)?;
         result.eigen = Some(r);
     }
     if settings.method.pk() {
@@ -292,7 +280,7 @@ fn solve(
         let samples = match rfa_samples {
             Some(s) if pk_k == rfa_k => s,
             _ => {
-                let table = crate::aero::gaf::sweep(&scenario.model, &pk_k, progress);
+                let table = crate::aero::gaf::sweep(case.model, &pk_k, progress);
                 for w in &table.warnings {
                     push_once(&mut result.warnings, w);
                 }
@@ -300,8 +288,7 @@ fn solve(
                 &own
             }
         };
-        let model = pk::PkModel::new(scenario, plant, density, samples)
-            .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        let model = pk::PkModel::new(case, samples).map_err(anyhow::Error::msg)?;
         result.pk_k = pk_k;
         result.pk = Some(model.solve(&settings.airspeeds, &in_vacuo));
     }

@@ -25,11 +25,11 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use super::FlutterCase;
 use super::{Branch, Crossing, MethodResult, bisect, damping_of, substeps};
 use crate::rfa::Samples;
-use crate::scenario::{Plant, Scenario};
 
-/// The p-k system of one scenario.
+/// The p-k system of one flutter case.
 #[derive(Debug, Clone)]
 pub struct PkModel {
     pub n: usize,
@@ -61,12 +61,8 @@ pub struct PkRoot {
 impl PkModel {
     /// The p-k system on the GAF samples (sorted by k, as [`Samples::from_gaf`] gives them;
     /// repeated k are taken once).
-    pub fn new(
-        scenario: &Scenario,
-        plant: &Plant,
-        density: f64,
-        samples: &Samples,
-    ) -> Result<PkModel, String> {
+    pub fn new(case: &FlutterCase, samples: &Samples) -> Result<PkModel, String> {
+        let (plant, density) = (case.plant, case.density);
         let s = &plant.structure;
         let n = s.len();
         let mut order: Vec<usize> = (0..samples.k.len()).collect();
@@ -89,7 +85,7 @@ impl PkModel {
         let second = natural_spline(&k, &q);
         Ok(PkModel {
             n,
-            semichord: scenario.semichord,
+            semichord: case.semichord,
             density,
             mass: s.mass.clone(),
             damping: s.damping.clone(),

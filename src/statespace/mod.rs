@@ -106,6 +106,17 @@ pub struct StateSpace {
     pub outputs: Vec<Signal>,
 }
 
+/// The aeroelastic plant: the structure and the actuated control surfaces whose generalized
+/// forces the GAF columns give (in the scenario's units).
+#[derive(Debug, Clone)]
+pub struct Plant {
+    pub structure: StructuralModel,
+    /// `ξ_j = scales[j] q_j`: the aero coordinate of each structural coordinate.
+    pub scales: Vec<f64>,
+    /// In the order of the aero control modes (after the structural modes).
+    pub actuators: Vec<Actuator>,
+}
+
 /// Names of the gust inputs (first in the input vector).
 pub const GUST_INPUTS: [&str; 3] = ["gust.w", "gust.w_dot", "gust.w_ddot"];
 

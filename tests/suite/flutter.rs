@@ -68,7 +68,7 @@ fn section() -> scenario::Scenario {
 #[test]
 fn eigen_and_pk_agree_on_the_flutter_point() {
     let s = section();
-    let r = flutter::analyse(&s, None, false).unwrap();
+    let r = common::flutter(&s, None).unwrap();
     let e = r
         .eigen
         .as_ref()
@@ -138,7 +138,7 @@ fn low_airspeed_tends_to_the_in_vacuo_structure() {
         method: flutter::Method::Both,
         k: None,
     };
-    let r = flutter::analyse(&s, Some(&settings), false).unwrap();
+    let r = common::flutter(&s, Some(&settings)).unwrap();
     let (e, p) = (r.eigen.unwrap(), r.pk.unwrap());
     for j in 0..2 {
         let (we, wp) = (e.branches[j].frequency[0], p.branches[j].frequency[0]);
@@ -165,9 +165,7 @@ fn pk_root_solves_the_flutter_determinant() {
     let plant = s.plant.as_ref().unwrap();
     let table = gaf::sweep(&s.model, &s.rfa.k_samples(), false);
     let model = PkModel::new(
-        &s,
-        plant,
-        s.air_density.unwrap(),
+        &s.flutter_case().unwrap(),
         &doublet::rfa::Samples::from_gaf(&table),
     )
     .unwrap();
@@ -192,7 +190,7 @@ fn pk_root_solves_the_flutter_determinant() {
         method: flutter::Method::Pk,
         k: None,
     };
-    let r = flutter::analyse(&s, Some(&settings), false).unwrap();
+    let r = common::flutter(&s, Some(&settings)).unwrap();
     for b in &r.pk.unwrap().branches {
         let root = model.root(u, b.roots[1]);
         assert!((root.p - b.roots[1]).norm() < 1e-8 * root.p.norm());
@@ -262,7 +260,7 @@ fn bad_flutter_input_is_refused() {
     assert!(e.contains("`flutter`") && e.contains("[structure]"), "{e}");
     // No [flutter] table: analyse says what to add.
     let s = parse(SECTION).unwrap();
-    let e = flutter::analyse(&s, None, false).unwrap_err().to_string();
+    let e = common::flutter(&s, None).unwrap_err().to_string();
     assert!(e.contains("`flutter`") && e.contains("airspeeds"), "{e}");
 }
 
@@ -365,7 +363,7 @@ fn goland_coarse_mesh_both_methods_agree() {
         .collect::<Vec<_>>()
         .join("\n");
     let s = scenario::parse(&text, Path::new(path)).unwrap();
-    let r = flutter::analyse(&s, None, false).unwrap();
+    let r = common::flutter(&s, None).unwrap();
     let e = r.eigen.as_ref().unwrap().flutter().unwrap().clone();
     let p = r.pk.as_ref().unwrap().flutter().unwrap().clone();
     assert_eq!((e.mode.as_str(), p.mode.as_str()), ("mode2", "mode2"));
@@ -393,8 +391,8 @@ fn flutter_needs_no_simulation_nor_airspeed() {
     assert!(!without.contains("airspeed = ") && !without.contains("[simulation]"));
     let s = parse(&format!("{without}{FLUTTER}")).unwrap();
     assert!(s.run.is_none() && s.plant.is_some());
-    let r = flutter::analyse(&s, None, false).unwrap();
-    let full = flutter::analyse(&section(), None, false).unwrap();
+    let r = common::flutter(&s, None).unwrap();
+    let full = common::flutter(&section(), None).unwrap();
     assert_eq!(r.flutter(), full.flutter());
     assert!(r.flutter().is_some());
     let err = s.run_setup("run").unwrap_err().to_string();

@@ -11,7 +11,6 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use doublet::flutter;
 use doublet::run;
 use doublet::scenario::{self, Scenario};
 use doublet::structure::{ModeShape, aero_mode};
@@ -29,7 +28,7 @@ fn parse(text: &str, name: &str) -> Scenario {
 
 /// Flutter speed and frequency of both methods, and the in-vacuo frequencies.
 fn flutter_points(s: &Scenario) -> (Vec<(f64, f64)>, Vec<f64>) {
-    let r = flutter::analyse(s, None, false).unwrap();
+    let r = common::flutter(&s, None).unwrap();
     let points = [&r.eigen, &r.pk]
         .into_iter()
         .map(|m| {

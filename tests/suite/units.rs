@@ -7,7 +7,6 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use doublet::flutter;
 use doublet::run;
 use doublet::scenario::{self, Scenario};
 
@@ -100,8 +99,8 @@ fn goland_in_inches_is_goland_in_metres() {
 
     // Flutter: speeds in in/s, frequencies in rad/s.
     let (fs, fi) = (
-        flutter::analyse(&si, None, false).unwrap(),
-        flutter::analyse(&inch, None, false).unwrap(),
+        common::flutter(&si, None).unwrap(),
+        common::flutter(&inch, None).unwrap(),
     );
     for (a, b) in fs.in_vacuo.iter().zip(&fi.in_vacuo) {
         assert!(common::relative(*b, *a) < SAME, "in vacuo {a} vs {b}");

@@ -80,3 +80,17 @@ impl Edit for str {
         self.replacen(from, to, 1)
     }
 }
+
+/// `doublet flutter` on a scenario: its [`doublet::flutter::FlutterCase`] over `settings`, or
+/// its `[flutter]` table.
+pub fn flutter(
+    s: &doublet::scenario::Scenario,
+    settings: Option<&doublet::flutter::FlutterSettings>,
+) -> anyhow::Result<doublet::flutter::FlutterResult> {
+    let settings = match settings {
+        Some(x) => x,
+        None => s.flutter_settings()?,
+    };
+    let case = s.flutter_case()?;
+    doublet::flutter::analyse(&case, settings, false)
+}
