@@ -158,15 +158,15 @@ pub struct ActuatorInput {
     pub damping: Option<f64>,
 }
 
-/// `[flight]`: SI, true airspeed.
+/// `[flight]`: true airspeed, in the scenario's units.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlightInput {
     /// U, TAS; needed by `doublet run` and `export`, not by `flutter` (its own airspeeds).
     pub airspeed: Option<f64>,
-    /// ρ, kg/m³.
+    /// ρ.
     pub density: f64,
-    /// m (for the CS-25 gust velocity when `[gust]` gives no amplitude nor altitude); default 0.
+    /// The altitude, in the length unit (for the CS-25 gust velocity when `[gust]` gives no amplitude nor altitude); default 0.
     pub altitude: Option<f64>,
 }
 
@@ -305,7 +305,7 @@ pub struct Scenario {
     pub rfa: RfaSettings,
     /// The structure and actuators, when the file has a `[structure]` table.
     pub plant: Option<Plant>,
-    /// ρ of `[flight]` (kg/m³), required with a `[structure]` table.
+    /// ρ of `[flight]` (in `units`), required with a `[structure]` table.
     pub air_density: Option<f64>,
     /// What `doublet run` needs: a `[structure]` table, `[flight]` with the airspeed and
     /// `[simulation]` ([`Scenario::run_setup`] names what is missing).
@@ -371,7 +371,7 @@ impl Scenario {
     }
 }
 
-/// The validated `doublet run` tables (SI units).
+/// The validated `doublet run` tables (in the scenario's units).
 #[derive(Debug, Clone)]
 pub struct RunSetup {
     pub flight: Flight,

@@ -193,6 +193,7 @@ fn doublet_flutter(nchord: usize, nspan: usize, density: f64) -> (f64, f64) {
 fn strip_theory_reproduces_the_independent_values() {
     for (density, speed, frequency) in [(1.02, 146.8, 69.7), (1.225, 137.0, 70.05)] {
         let (u, w) = strip_flutter(density);
+        eprintln!("strip theory, rho {density}: {u:.2} m/s, {w:.3} rad/s");
         assert!(
             ((u - speed) / speed).abs() < 0.01 && ((w - frequency) / frequency).abs() < 0.01,
             "rho {density}: strip theory {u:.2} m/s {w:.2} rad/s, reference {speed} m/s {frequency} rad/s"
