@@ -1,5 +1,5 @@
 //! Structural models for time-domain aeroelasticity: what every `[structure] kind` produces,
-//! in SI units, for [`crate::statespace`] to couple with the aerodynamics.
+//! in the scenario's units (SI by default, [`crate::units`]), for [`crate::statespace`] to couple with the aerodynamics.
 //!
 //! # The interface ([`StructuralModel`])
 //!
@@ -11,7 +11,7 @@
 //!                                          Aeroelasticity and Loads", 2nd ed., ch. 2-3)
 //! ```
 //!
-//! - `mass`, `damping`, `stiffness`: n x n, SI (kg, N s/m, N/m for a plunge; kg m², N m s/rad,
+//! - `mass`, `damping`, `stiffness`: n x n, in SI: (kg, N s/m, N/m for a plunge; kg m², N m s/rad,
 //!   N m/rad for a rotation; whatever the coordinate's unit implies for a modal model).
 //! - `shapes[j]`: the vertical displacement (m, positive up) of the lifting surface per unit
 //!   q_j, given as a [`ModeShape`]; the aerodynamic mode of coordinate j is built from it
@@ -63,7 +63,7 @@ pub struct PointOutput {
     pub weights: Vec<f64>,
 }
 
-/// A structural model in SI units (see the module documentation).
+/// A structural model in the scenario's units (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StructuralModel {
     /// The `[structure] kind` it came from.

@@ -277,7 +277,7 @@ fn matrix(key: &str, m: &MatrixInput, n: usize) -> Result<DMatrix<f64>, InputErr
 pub struct ModeTable {
     pub points: Vec<[f64; 2]>,
     pub names: Vec<String>,
-    /// h[mode][point].
+    /// `h[mode][point]`.
     pub h: Vec<Vec<f64>>,
 }
 
