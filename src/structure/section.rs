@@ -77,65 +77,108 @@ fn finite(key: &str, value: f64) -> Result<f64, InputError> {
     }
 }
 
+/// A rigid section on a plunge and a pitch spring (the keys of the module documentation), in
+/// the scenario's units: the plain settings a program builds without a scenario file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Section {
+    pub mass: f64,
+    /// I_α about the elastic axis.
+    pub inertia: f64,
+    pub elastic_axis_x: f64,
+    /// The centre of mass (default on the elastic axis)...
+    pub cg_x: Option<f64>,
+    /// ...or the static moment S_α = m (x_cg - x_ea).
+    pub static_moment: Option<f64>,
+    /// Uncoupled, Hz.
+    pub plunge_frequency: f64,
+    /// Uncoupled, Hz.
+    pub pitch_frequency: f64,
+    pub plunge_damping_ratio: f64,
+    pub pitch_damping_ratio: f64,
+}
+
 /// The section's model from its `[structure]` table, in the scenario's `units` (the mesh is
 /// not needed: the shapes are rigid).
 pub fn build(input: &toml::Value, units: UnitSystem) -> Result<StructuralModel, InputError> {
     let s: SectionInput = parse_table(input)?;
-    let (mass_unit, length) = (units.mass(), units.length());
-    let m = positive("mass", s.mass, mass_unit)?;
-    let inertia = positive(
-        "inertia",
-        s.inertia,
-        &format!("{mass_unit} {length}^2 about the elastic axis"),
-    )?;
-    let x_ea = finite("elastic_axis_x", s.elastic_axis_x)?;
-    let static_moment = match (s.cg_x, s.static_moment) {
-        (Some(_), Some(_)) => {
+    Section {
+        mass: s.mass,
+        inertia: s.inertia,
+        elastic_axis_x: s.elastic_axis_x,
+        cg_x: s.cg_x,
+        static_moment: s.static_moment,
+        plunge_frequency: s.plunge_frequency,
+        pitch_frequency: s.pitch_frequency,
+        plunge_damping_ratio: s.plunge_damping_ratio,
+        pitch_damping_ratio: s.pitch_damping_ratio,
+    }
+    .model(units)
+}
+
+impl Section {
+    /// Checks the settings (errors name `structure.<key>`) and builds the model.
+    pub fn model(&self, units: UnitSystem) -> Result<StructuralModel, InputError> {
+        let s = self;
+        let (mass_unit, length) = (units.mass(), units.length());
+        let m = positive("mass", s.mass, mass_unit)?;
+        let inertia = positive(
+            "inertia",
+            s.inertia,
+            &format!("{mass_unit} {length}^2 about the elastic axis"),
+        )?;
+        let x_ea = finite("elastic_axis_x", s.elastic_axis_x)?;
+        let static_moment = match (s.cg_x, s.static_moment) {
+            (Some(_), Some(_)) => {
+                return Err(InputError::new(
+                    "structure.static_moment",
+                    "give either cg_x or static_moment, not both",
+                ));
+            }
+            (Some(x), None) => m * (finite("cg_x", x)? - x_ea),
+            (None, Some(sa)) => finite("static_moment", sa)?,
+            (None, None) => 0.0,
+        };
+        if m * inertia - static_moment * static_moment <= 0.0 {
             return Err(InputError::new(
-                "structure.static_moment",
-                "give either cg_x or static_moment, not both",
-            ));
-        }
-        (Some(x), None) => m * (finite("cg_x", x)? - x_ea),
-        (None, Some(sa)) => finite("static_moment", sa)?,
-        (None, None) => 0.0,
-    };
-    if m * inertia - static_moment * static_moment <= 0.0 {
-        return Err(InputError::new(
-            "structure.inertia",
-            format!(
-                "the mass matrix is not positive definite: I_α = {inertia} {mass_unit} {length}^2 \
+                "structure.inertia",
+                format!(
+                    "the mass matrix is not positive definite: I_α = {inertia} {mass_unit} {length}^2 \
                  must exceed S_α²/m = {} {mass_unit} {length}^2 (the inertia about the centre of \
                  mass must be positive)",
-                static_moment * static_moment / m
+                    static_moment * static_moment / m
+                ),
+            ));
+        }
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let w_h = two_pi * positive("plunge_frequency", s.plunge_frequency, "Hz")?;
+        let w_a = two_pi * positive("pitch_frequency", s.pitch_frequency, "Hz")?;
+        let z_h = ratio("plunge_damping_ratio", s.plunge_damping_ratio)?;
+        let z_a = ratio("pitch_damping_ratio", s.pitch_damping_ratio)?;
+        let x_cg = x_ea + static_moment / m;
+        Ok(StructuralModel {
+            kind: "section".into(),
+            names: vec!["plunge".into(), "pitch".into()],
+            units: vec![length.into(), "rad".into()],
+            mass: DMatrix::from_row_slice(2, 2, &[m, -static_moment, -static_moment, inertia]),
+            damping: DMatrix::from_row_slice(
+                2,
+                2,
+                &[2.0 * z_h * w_h * m, 0.0, 0.0, 2.0 * z_a * w_a * inertia],
             ),
-        ));
+            stiffness: DMatrix::from_row_slice(
+                2,
+                2,
+                &[m * w_h * w_h, 0.0, 0.0, inertia * w_a * w_a],
+            ),
+            shapes: vec![ModeShape::Heave, ModeShape::Pitch { axis_x: x_ea }],
+            points: vec![PointOutput {
+                name: "cg".into(),
+                weights: vec![1.0, -(x_cg - x_ea)],
+            }],
+            // The pitch coordinate is the section's twist already.
+            angles: Vec::new(),
+        })
     }
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let w_h = two_pi * positive("plunge_frequency", s.plunge_frequency, "Hz")?;
-    let w_a = two_pi * positive("pitch_frequency", s.pitch_frequency, "Hz")?;
-    let z_h = ratio("plunge_damping_ratio", s.plunge_damping_ratio)?;
-    let z_a = ratio("pitch_damping_ratio", s.pitch_damping_ratio)?;
-    let x_cg = x_ea + static_moment / m;
-    Ok(StructuralModel {
-        kind: "section".into(),
-        names: vec!["plunge".into(), "pitch".into()],
-        units: vec![length.into(), "rad".into()],
-        mass: DMatrix::from_row_slice(2, 2, &[m, -static_moment, -static_moment, inertia]),
-        damping: DMatrix::from_row_slice(
-            2,
-            2,
-            &[2.0 * z_h * w_h * m, 0.0, 0.0, 2.0 * z_a * w_a * inertia],
-        ),
-        stiffness: DMatrix::from_row_slice(2, 2, &[m * w_h * w_h, 0.0, 0.0, inertia * w_a * w_a]),
-        shapes: vec![ModeShape::Heave, ModeShape::Pitch { axis_x: x_ea }],
-        points: vec![PointOutput {
-            name: "cg".into(),
-            weights: vec![1.0, -(x_cg - x_ea)],
-        }],
-        // The pitch coordinate is the section's twist already.
-        angles: Vec::new(),
-    })
 }
 
 #[cfg(test)]
