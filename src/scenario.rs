@@ -507,156 +507,19 @@ impl Validator<'_> {
                 format!("must be in [0, 1) (subsonic flow), got {mach}"),
             ));
         }
-        if input.surface.is_empty() {
-            return Err(self.error("surface", "at least one [[surface]] is required"));
-        }
-        let mut names = HashSet::new();
-        let mut surfaces = Vec::new();
-        for (i, s) in input.surface.iter().enumerate() {
-            let key = format!("surface[{i}]");
-            if !names.insert(s.name.clone()) {
-                return Err(self.error(
-                    format!("{key}.name"),
-                    format!("duplicate surface name `{}`", s.name),
-                ));
-            }
-            surfaces.push(self.surface(&key, s, b)?);
-        }
-        let count: usize = surfaces
-            .iter()
-            .map(|s| {
-                (s.chord_divisions.len() - 1)
-                    * (s.span_divisions.len() - 1)
-                    * (1 + s.mirror as usize)
-            })
-            .sum();
-        if count > MAX_ELEMENTS {
-            return Err(self.error(
-                "surface",
-                format!("{count} elements in all; at most {MAX_ELEMENTS} are allowed"),
-            ));
-        }
-        let mesh = Mesh::new(surfaces);
-        let mut control_surfaces = Vec::new();
-        let mut cs_names = HashSet::new();
-        for (i, c) in input.control_surface.iter().enumerate() {
-            let key = format!("control_surface[{i}]");
-            if !cs_names.insert(c.name.clone()) {
-                return Err(self.error(
-                    format!("{key}.name"),
-                    format!("duplicate control surface name `{}`", c.name),
-                ));
-            }
-            control_surfaces.push(self.control_surface(&key, c, &mesh)?);
-        }
+        let mesh = self.mesh(&input.surface, b)?;
+        let control_surfaces = self.control_surfaces(&input.control_surface, &mesh)?;
         let reduced_frequencies = self.reduced_frequencies(&input.aero.k)?;
         let moment_axis_x = self.length("aero.moment_axis_x", input.aero.moment_axis_x, b)?;
-        let reduction = match (input.aero.symmetry.as_deref(), mesh.is_half_model()) {
-            (None | Some("symmetric"), true) => Reduction::Symmetric,
-            (Some("antisymmetric"), true) => Reduction::Antisymmetric,
-            (None, false) => Reduction::Full,
-            (Some("symmetric" | "antisymmetric"), false) => {
-                return Err(self.error(
-                    "aero.symmetry",
-                    "applies only when every surface has mirror = true",
-                ));
+        let reduction = self.reduction(input.aero.symmetry.as_deref(), &mesh)?;
+        let (modes, plant) = match &input.structure {
+            Some(table) => {
+                let (modes, plant) =
+                    self.structural_modes(&input, table, &mesh, &control_surfaces, b)?;
+                (modes, Some(plant))
             }
-            (Some(other), _) => {
-                return Err(self.error(
-                    "aero.symmetry",
-                    format!("unknown value `{other}`; allowed: \"symmetric\", \"antisymmetric\""),
-                ));
-            }
+            None => (self.aero_modes(&input, &mesh, &control_surfaces, b)?, None),
         };
-        let mut modes = Vec::new();
-        let mut run_parts = None;
-        if let Some(table) = &input.structure {
-            if !input.aero.mode.is_empty() {
-                return Err(self.error(
-                    "aero.mode",
-                    "with a [structure] table the aero modes are built from the structure, its \
-                     actuated control surfaces and the gust; remove the [[aero.mode]] tables",
-                ));
-            }
-            let structure = structure::build(
-                table,
-                &mesh,
-                b,
-                self.file.parent().unwrap_or(Path::new(".")),
-                self.units,
-            )
-            .map_err(|e| self.error(e.key, e.message))?;
-            let actuators = self.actuators(&input.actuator, &control_surfaces)?;
-            let mut scales = Vec::new();
-            let mut names = HashSet::new();
-            for (name, shape) in structure.names.iter().zip(&structure.shapes) {
-                let (kind, scale) = structure::aero_mode(shape, b);
-                names.insert(name.clone());
-                modes.push(Mode {
-                    name: name.clone(),
-                    kind,
-                });
-                scales.push(scale);
-            }
-            for a in &actuators {
-                let c = control_surfaces
-                    .iter()
-                    .position(|c| c.name == a.surface)
-                    .unwrap_or_default();
-                if !names.insert(a.surface.clone()) || a.surface == GUST_COLUMN {
-                    return Err(self.error(
-                        "control_surface",
-                        format!(
-                            "the actuated control surface `{}` has the name of a structural \
-                             coordinate or of the gust ({}, {GUST_COLUMN}); rename it",
-                            a.surface,
-                            structure.names.join(", ")
-                        ),
-                    ));
-                }
-                modes.push(Mode {
-                    name: a.surface.clone(),
-                    kind: ModeKind::Control { control_surface: c },
-                });
-            }
-            modes.push(Mode {
-                name: GUST_COLUMN.into(),
-                kind: ModeKind::Gust { x_gust: 0.0 },
-            });
-            run_parts = Some((structure, scales, actuators));
-        } else {
-            for (present, key) in [
-                (!input.actuator.is_empty(), "actuator"),
-                (input.flight.is_some(), "flight"),
-                (input.simulation.is_some(), "simulation"),
-                (input.gust.is_some(), "gust"),
-                (!input.command.is_empty(), "command"),
-                (input.feedback.is_some(), "feedback"),
-                (input.log.is_some(), "log"),
-                (input.sweep.is_some(), "sweep"),
-            ] {
-                if present {
-                    return Err(self.error(
-                        key,
-                        "is a `doublet run` table and needs a [structure] table (kind = \"section\")",
-                    ));
-                }
-            }
-            if input.aero.mode.is_empty() {
-                return Err(self.error("aero.mode", "at least one [[aero.mode]] is required"));
-            }
-            let mut mode_names = HashSet::new();
-            for (i, m) in input.aero.mode.iter().enumerate() {
-                let key = format!("aero.mode[{i}]");
-                if !mode_names.insert(m.name.clone()) {
-                    return Err(self.error(
-                        format!("{key}.name"),
-                        format!("duplicate mode name `{}`", m.name),
-                    ));
-                }
-                modes.push(self.mode(&key, m, &mesh, &control_surfaces, b)?);
-            }
-        }
         let model = AeroModel {
             mesh,
             control_surfaces,
@@ -669,11 +532,6 @@ impl Validator<'_> {
             Some(r) => self.rfa(r, &model)?,
             None => RfaSettings::default(),
         };
-        let plant = run_parts.map(|(structure, scales, actuators)| Plant {
-            structure,
-            scales,
-            actuators,
-        });
         let (air_density, run, run_missing) = match &plant {
             Some(p) => self.run_tables(&input, p)?,
             None => (None, None, None),
@@ -704,6 +562,200 @@ impl Validator<'_> {
             run_missing,
             flutter,
         })
+    }
+
+    /// `[[surface]]`: the surfaces (lengths over `b`), distinct names, the element limit.
+    fn mesh(&self, input: &[SurfaceInput], b: f64) -> Checked<Mesh> {
+        if input.is_empty() {
+            return Err(self.error("surface", "at least one [[surface]] is required"));
+        }
+        let mut names = HashSet::new();
+        let mut surfaces = Vec::new();
+        for (i, s) in input.iter().enumerate() {
+            let key = format!("surface[{i}]");
+            if !names.insert(s.name.clone()) {
+                return Err(self.error(
+                    format!("{key}.name"),
+                    format!("duplicate surface name `{}`", s.name),
+                ));
+            }
+            surfaces.push(self.surface(&key, s, b)?);
+        }
+        let count: usize = surfaces
+            .iter()
+            .map(|s| {
+                (s.chord_divisions.len() - 1)
+                    * (s.span_divisions.len() - 1)
+                    * (1 + s.mirror as usize)
+            })
+            .sum();
+        if count > MAX_ELEMENTS {
+            return Err(self.error(
+                "surface",
+                format!("{count} elements in all; at most {MAX_ELEMENTS} are allowed"),
+            ));
+        }
+        Ok(Mesh::new(surfaces))
+    }
+
+    /// `[[control_surface]]`: distinct names, limits on the mesh's element boundaries.
+    fn control_surfaces(
+        &self,
+        input: &[ControlSurfaceInput],
+        mesh: &Mesh,
+    ) -> Checked<Vec<ControlSurface>> {
+        let mut control_surfaces = Vec::new();
+        let mut cs_names = HashSet::new();
+        for (i, c) in input.iter().enumerate() {
+            let key = format!("control_surface[{i}]");
+            if !cs_names.insert(c.name.clone()) {
+                return Err(self.error(
+                    format!("{key}.name"),
+                    format!("duplicate control surface name `{}`", c.name),
+                ));
+            }
+            control_surfaces.push(self.control_surface(&key, c, mesh)?);
+        }
+        Ok(control_surfaces)
+    }
+
+    /// `aero.symmetry`: the reduction of Eqs. (28)-(29), for a model whose surfaces are all
+    /// mirrored.
+    fn reduction(&self, symmetry: Option<&str>, mesh: &Mesh) -> Checked<Reduction> {
+        Ok(match (symmetry, mesh.is_half_model()) {
+            (None | Some("symmetric"), true) => Reduction::Symmetric,
+            (Some("antisymmetric"), true) => Reduction::Antisymmetric,
+            (None, false) => Reduction::Full,
+            (Some("symmetric" | "antisymmetric"), false) => {
+                return Err(self.error(
+                    "aero.symmetry",
+                    "applies only when every surface has mirror = true",
+                ));
+            }
+            (Some(other), _) => {
+                return Err(self.error(
+                    "aero.symmetry",
+                    format!("unknown value `{other}`; allowed: \"symmetric\", \"antisymmetric\""),
+                ));
+            }
+        })
+    }
+
+    /// The modes of a scenario with a `[structure]` table: the structure's coordinates, the
+    /// actuated control surfaces, the gust; and the plant they form.
+    fn structural_modes(
+        &self,
+        input: &ScenarioFile,
+        table: &toml::Value,
+        mesh: &Mesh,
+        control_surfaces: &[ControlSurface],
+        b: f64,
+    ) -> Checked<(Vec<Mode>, Plant)> {
+        let mut modes = Vec::new();
+        if !input.aero.mode.is_empty() {
+            return Err(self.error(
+                "aero.mode",
+                "with a [structure] table the aero modes are built from the structure, its \
+                 actuated control surfaces and the gust; remove the [[aero.mode]] tables",
+            ));
+        }
+        let structure = structure::build(
+            table,
+            mesh,
+            b,
+            self.file.parent().unwrap_or(Path::new(".")),
+            self.units,
+        )
+        .map_err(|e| self.error(e.key, e.message))?;
+        let actuators = self.actuators(&input.actuator, control_surfaces)?;
+        let mut scales = Vec::new();
+        let mut names = HashSet::new();
+        for (name, shape) in structure.names.iter().zip(&structure.shapes) {
+            let (kind, scale) = structure::aero_mode(shape, b);
+            names.insert(name.clone());
+            modes.push(Mode {
+                name: name.clone(),
+                kind,
+            });
+            scales.push(scale);
+        }
+        for a in &actuators {
+            let c = control_surfaces
+                .iter()
+                .position(|c| c.name == a.surface)
+                .unwrap_or_default();
+            if !names.insert(a.surface.clone()) || a.surface == GUST_COLUMN {
+                return Err(self.error(
+                    "control_surface",
+                    format!(
+                        "the actuated control surface `{}` has the name of a structural \
+                     coordinate or of the gust ({}, {GUST_COLUMN}); rename it",
+                        a.surface,
+                        structure.names.join(", ")
+                    ),
+                ));
+            }
+            modes.push(Mode {
+                name: a.surface.clone(),
+                kind: ModeKind::Control { control_surface: c },
+            });
+        }
+        modes.push(Mode {
+            name: GUST_COLUMN.into(),
+            kind: ModeKind::Gust { x_gust: 0.0 },
+        });
+        Ok((
+            modes,
+            Plant {
+                structure,
+                scales,
+                actuators,
+            },
+        ))
+    }
+
+    /// The `[[aero.mode]]` tables of a scenario without a structure (which then has no run
+    /// tables either).
+    fn aero_modes(
+        &self,
+        input: &ScenarioFile,
+        mesh: &Mesh,
+        control_surfaces: &[ControlSurface],
+        b: f64,
+    ) -> Checked<Vec<Mode>> {
+        let mut modes = Vec::new();
+        for (present, key) in [
+            (!input.actuator.is_empty(), "actuator"),
+            (input.flight.is_some(), "flight"),
+            (input.simulation.is_some(), "simulation"),
+            (input.gust.is_some(), "gust"),
+            (!input.command.is_empty(), "command"),
+            (input.feedback.is_some(), "feedback"),
+            (input.log.is_some(), "log"),
+            (input.sweep.is_some(), "sweep"),
+        ] {
+            if present {
+                return Err(self.error(
+                    key,
+                    "is a `doublet run` table and needs a [structure] table (kind = \"section\")",
+                ));
+            }
+        }
+        if input.aero.mode.is_empty() {
+            return Err(self.error("aero.mode", "at least one [[aero.mode]] is required"));
+        }
+        let mut mode_names = HashSet::new();
+        for (i, m) in input.aero.mode.iter().enumerate() {
+            let key = format!("aero.mode[{i}]");
+            if !mode_names.insert(m.name.clone()) {
+                return Err(self.error(
+                    format!("{key}.name"),
+                    format!("duplicate mode name `{}`", m.name),
+                ));
+            }
+            modes.push(self.mode(&key, m, mesh, control_surfaces, b)?);
+        }
+        Ok(modes)
     }
 
     /// `[[actuator]]`: one per actuated control surface, in file order.
