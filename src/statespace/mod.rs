@@ -128,6 +128,79 @@ pub fn command_input(surface: &str) -> String {
 /// Name of the GAF column of the gust.
 pub const GUST_COLUMN: &str = "gust";
 
+/// The state vector [q, q', lag states, actuator states] and the input vector [gust w, w',
+/// w'', commands] with their names and units; each lag state's (column, lag, β); the index
+/// of each actuator's δ.
+struct Layout {
+    states: Vec<Signal>,
+    inputs: Vec<Signal>,
+    lags: Vec<(usize, usize, f64)>,
+    act_index: Vec<usize>,
+}
+
+fn layout(
+    structure: &StructuralModel,
+    actuators: &[Actuator],
+    fit: &Fit,
+    expected: &[String],
+    units: UnitSystem,
+) -> Layout {
+    let (n, nc) = (structure.len(), actuators.len());
+    let mut states = Vec::new();
+    for (name, unit) in structure.names.iter().zip(&structure.units) {
+        states.push(signal(name.clone(), unit.clone()));
+    }
+    for (name, unit) in structure.names.iter().zip(&structure.units) {
+        states.push(signal(format!("{name}_rate"), format!("{unit}/s")));
+    }
+    // Lag states (c, j) with their pole -(U/b) β.
+    let column_unit = |c: usize| -> &str {
+        if c < n {
+            // ξ_s = scale q: h/b is dimensionless, an angle stays in rad.
+            if structure.units[c] == "rad" {
+                "rad"
+            } else {
+                "1"
+            }
+        } else if c < n + nc {
+            "rad"
+        } else {
+            "1"
+        }
+    };
+    let mut lags: Vec<(usize, usize, f64)> = Vec::new();
+    for (c, column) in expected.iter().enumerate() {
+        for (j, &beta) in fit.lags_of(c).iter().enumerate() {
+            lags.push((c, j, beta));
+            states.push(signal(format!("lag.{column}.{}", j + 1), column_unit(c)));
+        }
+    }
+    // Index of δ (and δ') of each actuator.
+    let mut act_index = Vec::new();
+    for a in actuators {
+        let i = states.len();
+        states.push(signal(format!("{}.deflection", a.surface), "rad"));
+        if matches!(a.dynamics, ActuatorDynamics::SecondOrder { .. }) {
+            states.push(signal(format!("{}.rate", a.surface), "rad/s"));
+        }
+        act_index.push(i);
+    }
+    let mut inputs = vec![
+        signal(GUST_INPUTS[0], units.speed()),
+        signal(GUST_INPUTS[1], units.acceleration()),
+        signal(GUST_INPUTS[2], format!("{}/s^3", units.length())),
+    ];
+    for a in actuators {
+        inputs.push(signal(command_input(&a.surface), "rad"));
+    }
+    Layout {
+        states,
+        inputs,
+        lags,
+        act_index,
+    }
+}
+
 /// Builds the state space. The fit's columns must be the structure's coordinates, then the
 /// actuated surfaces, then the gust; its first rows the structure's coordinates.
 pub fn assemble(
@@ -163,56 +236,15 @@ pub fn assemble(
     let gust = ncol - 1;
 
     // ---- the state and input vectors --------------------------------------------------
-    let mut states = Vec::new();
-    for (name, unit) in structure.names.iter().zip(&structure.units) {
-        states.push(signal(name.clone(), unit.clone()));
-    }
-    for (name, unit) in structure.names.iter().zip(&structure.units) {
-        states.push(signal(format!("{name}_rate"), format!("{unit}/s")));
-    }
-    // Lag states (c, j) with their pole -(U/b) β.
-    let column_unit = |c: usize| -> &str {
-        if c < n {
-            // ξ_s = scale q: h/b is dimensionless, an angle stays in rad.
-            if structure.units[c] == "rad" {
-                "rad"
-            } else {
-                "1"
-            }
-        } else if c < n + nc {
-            "rad"
-        } else {
-            "1"
-        }
-    };
-    let mut lags: Vec<(usize, usize, f64)> = Vec::new();
-    for (c, column) in expected.iter().enumerate() {
-        for (j, &beta) in fit.lags_of(c).iter().enumerate() {
-            lags.push((c, j, beta));
-            states.push(signal(format!("lag.{column}.{}", j + 1), column_unit(c)));
-        }
-    }
+    let Layout {
+        states,
+        inputs,
+        lags,
+        act_index,
+    } = layout(structure, actuators, fit, &expected, units);
+    let nx = states.len();
     let lag0 = 2 * n;
     let act0 = lag0 + lags.len();
-    // Index of δ (and δ') of each actuator.
-    let mut act_index = Vec::new();
-    for a in actuators {
-        let i = states.len();
-        states.push(signal(format!("{}.deflection", a.surface), "rad"));
-        if matches!(a.dynamics, ActuatorDynamics::SecondOrder { .. }) {
-            states.push(signal(format!("{}.rate", a.surface), "rad/s"));
-        }
-        act_index.push(i);
-    }
-    let nx = states.len();
-    let mut inputs = vec![
-        signal(GUST_INPUTS[0], units.speed()),
-        signal(GUST_INPUTS[1], units.acceleration()),
-        signal(GUST_INPUTS[2], format!("{}/s^3", units.length())),
-    ];
-    for a in actuators {
-        inputs.push(signal(command_input(&a.surface), "rad"));
-    }
     let nu = inputs.len();
     let nz = nx + nu;
     let (iw, iwd, iwdd) = (nx, nx + 1, nx + 2);
