@@ -121,8 +121,6 @@ pub fn fit_aero(scenario: &Scenario, progress: bool) -> anyhow::Result<rfa::Fit>
     let samples = Samples::from_gaf(&table);
     let context = || format!("{}", scenario.file.display());
     let mut fit = rfa::fit(&samples, &scenario.rfa).with_context(context)?;
-    // The mesh's warnings travel with the fit to every command built on it.
-    fit.warnings.splice(0..0, table.warnings.iter().cloned());
     // The wing of the logs needs every element's pressure in time: fit it with the same lags.
     if scenario.run.as_ref().is_some_and(|s| s.log.wing) {
         let mut by_k: Vec<_> = table.samples.iter().collect();

@@ -18,10 +18,8 @@ pub fn command(
     let ks = scenario.rfa.k_samples();
     let table_data = doublet::aero::gaf::sweep(&scenario.model, &ks, true);
     let samples = Samples::from_gaf(&table_data);
-    let mut fit = doublet::rfa::fit(&samples, &scenario.rfa)
+    let fit = doublet::rfa::fit(&samples, &scenario.rfa)
         .with_context(|| format!("{}", file.display()))?;
-    fit.warnings
-        .splice(0..0, table_data.warnings.iter().cloned());
     super::warn(&fit.warnings);
     let report = fit_json(&fit, header(&scenario));
     if !no_files {

@@ -21,7 +21,7 @@ pub mod pk;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use crate::aero::{AeroModel, resolution};
+use crate::aero::AeroModel;
 use crate::numerics::generalized_eigen;
 use crate::rfa::settings::RfaSettings;
 use crate::statespace::Plant;
@@ -259,10 +259,8 @@ fn solve(
     };
     let rfa_k = case.rfa.k_samples();
     let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
-    if rfa_samples.is_some() {
-        for w in resolution::mesh_warnings(&case.model.mesh, &rfa_k) {
-            push_once(&mut result.warnings, &w);
-        }
+    for w in rfa_samples.iter().flat_map(|s| &s.warnings) {
+        push_once(&mut result.warnings, w);
     }
     if settings.method.eigen() {
         let fit = fit.ok_or_else(|| anyhow::anyhow!("the eigen method needs the fit"))?;
@@ -280,11 +278,12 @@ fn solve(
         let samples = match rfa_samples {
             Some(s) if pk_k == rfa_k => s,
             _ => {
-                let table = crate::aero::gaf::sweep(case.model, &pk_k, progress);
-                for w in &table.warnings {
+                own = crate::rfa::Samples::from_gaf(&crate::aero::gaf::sweep(
+                    case.model, &pk_k, progress,
+                ));
+                for w in &own.warnings {
                     push_once(&mut result.warnings, w);
                 }
-                own = crate::rfa::Samples::from_gaf(&table);
                 &own
             }
         };

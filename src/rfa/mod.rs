@@ -51,6 +51,9 @@ pub struct Samples {
     /// The first `n_mode_rows` rows are modes, the rest outputs (reported, not used).
     pub n_mode_rows: usize,
     pub q: Vec<Vec<Vec<Complex64>>>,
+    /// Where the mesh does not resolve these k (the sweep's, [`GafTable::warnings`]); a fit's
+    /// warnings start with them, so they reach every command built on it.
+    pub warnings: Vec<String>,
 }
 
 impl Samples {
@@ -65,6 +68,7 @@ impl Samples {
             gust: table.layout.columns.iter().map(|c| c.gust).collect(),
             n_mode_rows: table.layout.n_mode_rows,
             q: samples.iter().map(|s| s.q.clone()).collect(),
+            warnings: table.warnings.clone(),
         }
     }
 
@@ -380,7 +384,7 @@ pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
         motion_error: None,
         gust_error: None,
         optimizations,
-        warnings: Vec::new(),
+        warnings: samples.warnings.clone(),
         pressure: None,
     };
     measure(&mut fit, &scales);

@@ -204,6 +204,7 @@ fn indicial_responses(ar: usize, times: &[f64]) -> ([[Vec<f64>; 2]; 2], [f64; 2]
         gust: vec![false, true],
         n_mode_rows: 0,
         q,
+        warnings: Vec::new(),
     };
     let fit = rfa::fit(&samples, &s.rfa).unwrap();
     let response = |row: usize, col: usize| -> Vec<f64> {

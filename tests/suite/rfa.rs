@@ -31,6 +31,7 @@ fn one_entry(k: &[f64], f: impl Fn(f64) -> Complex64) -> Samples {
         gust: vec![false],
         n_mode_rows: 1,
         q: k.iter().map(|&k| vec![vec![f(k)]]).collect(),
+        warnings: Vec::new(),
     }
 }
 
@@ -147,6 +148,7 @@ fn synthetic_data_from_known_terms_is_recovered() {
         q: k.iter()
             .map(|&k| truth.iter().map(|c| vec![roger(k, &lags, c)]).collect())
             .collect(),
+        warnings: Vec::new(),
     };
     let fit = rfa::fit(&samples, &settings(&lags)).unwrap();
     let worst = truth
