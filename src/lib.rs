@@ -66,7 +66,8 @@
 //!
 //! // GAF over k, Roger's fit, the state space at the flight condition.
 //! let settings = RfaSettings::default();
-//! let fit = rfa::fit(&Samples::from_gaf(&gaf::sweep(&model, &settings.k_samples(), false)), &settings)?;
+//! let table = gaf::sweep(&model, &settings.k_samples(), false);
+//! let fit = rfa::fit(&Samples::from_gaf(&table), &settings)?;
 //! let flight = Flight { airspeed: 98.6, density: 0.909, altitude: 3000.0 };
 //! let ss = statespace::assemble(&structure, &[], &fit, b, &scales, &flight, UnitSystem::Si)?;
 //!

@@ -163,8 +163,9 @@ pub fn model_from_fit(scenario: &Scenario, fit: &rfa::Fit) -> anyhow::Result<Sta
     Ok(model)
 }
 
-/// Runs the simulation of a scenario (the files are written by [`crate::output::run::write_files`]). The loop
-/// stops when `stop` becomes true (Ctrl-C), keeping the samples simulated so far.
+/// Runs the simulation of a scenario (the files are written by
+/// [`crate::output::run::write_files`]). The loop stops when `stop` becomes true (Ctrl-C),
+/// keeping the samples simulated so far.
 pub fn simulate(
     scenario: &Scenario,
     progress: bool,

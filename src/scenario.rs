@@ -32,7 +32,8 @@ pub const MAX_LENGTH: f64 = 1e6;
 
 /// The largest reduced frequency accepted. Far beyond any subsonic aeroelastic use (flutter
 /// and gust work rarely pass k = 2); resolving k = 100 already takes elements shorter than
-/// b/200, and the kernel is verified to k = 10 over distances of 200 b (tests/suite/kernel_accuracy.rs).
+/// b/200, and the kernel is verified to k = 10 over distances of 200 b
+/// (tests/suite/kernel_accuracy.rs).
 pub const MAX_REDUCED_FREQUENCY: f64 = 100.0;
 
 /// Smallest root chord and span of a surface, over b: below it elements degenerate (zero
@@ -868,15 +869,15 @@ impl Validator<'_> {
             || input.log.is_some()
             || input.sweep.is_some();
         if !asks_for_run {
-            if let Some(u) = f.airspeed {
-                self.airspeed(u)?;
-            }
-            let missing = (
-                "simulation".to_string(),
-                "missing: [simulation] with duration and time_step (s)".to_string(),
-            );
+            // Not a run: what `doublet run` would miss, checking an airspeed that is given.
             let missing = match f.airspeed {
-                Some(_) => missing,
+                Some(u) => {
+                    self.airspeed(u)?;
+                    (
+                        "simulation".to_string(),
+                        "missing: [simulation] with duration and time_step (s)".to_string(),
+                    )
+                }
                 None => (
                     "flight.airspeed".to_string(),
                     format!(

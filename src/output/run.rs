@@ -1,4 +1,5 @@
-//! The files of a `doublet run` ([`crate::run::RunResult`]), written to `logs/<scenario name>/` (or `--out`), each file atomically:
+//! The files of a `doublet run` ([`crate::run::RunResult`]), written to `logs/<scenario name>/`
+//! (or `--out`), each file atomically:
 //! - `model.json`: the continuous model x' = A x + B u, y = C x + D u (`A`, `B`, `C`, `D` as
 //!   nested lists, `states`, `inputs`, `outputs` as name lists, `units` name -> unit), plus the
 //!   fit's lags, the flight condition and the time step;

@@ -1,6 +1,7 @@
 //! The continuous aeroelastic state space x' = A x + B u, y = C x + D u of a structural model
 //! ([`crate::structure`]), its control-surface actuators and Roger's approximation of the
-//! generalized aerodynamic forces ([`crate::rfa`]), in dimensional units: those of the scenario ([`crate::units`], SI by default).
+//! generalized aerodynamic forces ([`crate::rfa`]), in dimensional units: those of the scenario
+//! ([`crate::units`], SI by default).
 //!
 //! # Equations
 //!

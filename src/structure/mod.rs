@@ -1,5 +1,6 @@
 //! Structural models for time-domain aeroelasticity: what every `[structure] kind` produces,
-//! in the scenario's units (SI by default, [`crate::units`]), for [`crate::statespace`] to couple with the aerodynamics.
+//! in the scenario's units (SI by default, [`crate::units`]), for [`crate::statespace`] to
+//! couple with the aerodynamics.
 //!
 //! # The interface ([`StructuralModel`])
 //!
