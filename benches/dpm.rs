@@ -13,7 +13,8 @@ use std::path::Path;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use doublet::aero::aic::assemble;
 use doublet::aero::dense::solve_in_place;
-use doublet::scenario::{Scenario, parse};
+use doublet::pipeline::Case;
+use doublet::scenario::parse;
 use faer::prelude::*;
 
 fn wing(
@@ -23,7 +24,7 @@ fn wing(
     nchord: usize,
     nspan: usize,
     k: f64,
-) -> Scenario {
+) -> Case {
     let half = |side: f64, name: &str| {
         format!(
             "[[surface]]\nname = \"{name}\"\nroot_le = [0.0, 0.0]\nroot_chord = {root_chord}\ntip_le = [{}, {}]\ntip_chord = {tip_chord}\nnchord = {nchord}\nnspan = {nspan}\n",
@@ -39,7 +40,7 @@ fn wing(
     parse(&text, Path::new("bench.toml")).expect("bench scenario")
 }
 
-fn cases() -> [(&'static str, Scenario); 2] {
+fn cases() -> [(&'static str, Case); 2] {
     [
         (
             "contract_wing_1600_k0.5",

@@ -6,20 +6,22 @@
 //! in [`aero::gaf`] the generalized aerodynamic forces over k) -> [`rfa`] (Roger's
 //! approximation, fitted with Clarabel) -> [`structure`] and [`statespace`] (the coupled
 //! aeroelastic model) -> [`sim`] (gusts, commands, integration) and [`flutter`]. At the edge:
-//! [`scenario`] (TOML input), [`run`] and [`sweep`] (the `doublet run` job), [`output`] and
-//! [`log`] (what the commands write) and the `doublet` binary. Every stage takes plain typed
-//! values; no scenario file is needed:
+//! [`scenario`] and [`sweep`] (TOML input -> a validated [`pipeline::Case`]), [`pipeline`]
+//! (a case stage by stage, and sweeps of cases), [`output`] and [`log`] (what the commands
+//! write) and the `doublet` binary. Every stage takes plain typed values; no scenario file is
+//! needed, and the library never prints ([`progress`] reports long work to an observer):
 //!
 //! ```
-//! use doublet::aero::{AeroModel, Mode, ModeKind, Reduction, gaf};
+//! use std::sync::atomic::AtomicBool;
+//!
+//! use doublet::aero::{AeroModel, Mode, ModeKind, Reduction};
 //! use doublet::geometry::{Mesh, SurfaceSpec, uniform_divisions};
-//! use doublet::rfa::{self, Samples, settings::RfaSettings};
-//! use doublet::sim::gust::DiscreteGust;
-//! use doublet::sim::integrate::zero_order_hold;
-//! use doublet::statespace::{self, Flight, GUST_COLUMN};
+//! use doublet::pipeline::{Case, LogSettings, RunSetup};
+//! use doublet::progress::Silent;
+//! use doublet::sim::gust::{DiscreteGust, Gust};
+//! use doublet::statespace::{Flight, GUST_COLUMN, Plant};
 //! use doublet::structure::{aero_mode, section::Section};
 //! use doublet::units::UnitSystem;
-//! use nalgebra::DVector;
 //!
 //! // The BACT-like section of scenarios/bact_section_gust.toml (SI), on a coarse mesh.
 //! let b = 0.2032; // semichord, m: the mesh is in lengths over b
@@ -64,28 +66,32 @@
 //!     reduction: Reduction::Symmetric,
 //! };
 //!
-//! // GAF over k, Roger's fit, the state space at the flight condition.
-//! let settings = RfaSettings::default();
-//! let table = gaf::sweep(&model, &settings.k_samples(), false);
-//! let fit = rfa::fit(&Samples::from_gaf(&table), &settings)?;
+//! // The case: the aerodynamics, the plant, the flight condition and a CS-25 1-cos gust
+//! // (H = 9 m, U_ds = 11.27 m/s) over 0.4 s in 0.5 ms steps.
 //! let flight = Flight { airspeed: 98.6, density: 0.909, altitude: 3000.0 };
-//! let ss = statespace::assemble(&structure, &[], &fit, b, &scales, &flight, UnitSystem::Si)?;
+//! let mut case = Case::new("bact", model, b, UnitSystem::Si);
+//! case.plant = Some(Plant { structure, scales, actuators: Vec::new() });
+//! case.air_density = Some(flight.density);
+//! case.run = Some(RunSetup {
+//!     flight,
+//!     duration: 0.4,
+//!     time_step: 5e-4,
+//!     gust_start_time: 0.0,
+//!     gust: Some(Gust::OneMinusCosine(DiscreteGust { gradient: 9.0, amplitude: 11.27 })),
+//!     commands: Vec::new(),
+//!     feedback: None,
+//!     log: LogSettings { wing: false, wing_frame_rate: 30.0 },
+//! });
 //!
-//! // A CS-25 1-cos gust (H = 9 m, U_ds = 11.27 m/s), inputs held over each 0.5 ms step.
-//! let gust = DiscreteGust { gradient: 9.0, amplitude: 11.27 };
-//! let (dt, u) = (5e-4, flight.airspeed);
-//! let step = zero_order_hold(&ss.a, &ss.b, dt);
-//! let lift = ss.output_index("lift").unwrap();
-//! let (mut x, mut peak) = (DVector::zeros(ss.states.len()), 0.0f64);
-//! for k in 0..800 {
-//!     let (w, dw, ddw) = gust.velocity(u * k as f64 * dt); // per metre of penetration
-//!     let input = DVector::from_vec(vec![w, u * dw, u * u * ddw]); // w, w', w''
-//!     peak = peak.max((&ss.c * &x + &ss.d * &input)[lift].abs());
-//!     x = step.step(&x, &input);
-//! }
+//! // GAF over k, Roger's fit, the state space, the time simulation: stage by stage.
+//! let table = case.gaf(&Silent);
+//! let fit = case.fit(&table)?;
+//! let ss = case.state_space(&fit)?;
+//! let run = case.simulate(Some(&fit), &Silent, &AtomicBool::new(false))?;
+//! let (peak, _time) = run.largest(ss.output_index("lift").unwrap());
 //! // The modelled half's peak lift: 739 N; `doublet run` on the bundled 8 x 20 mesh gives
 //! // 714 N (coarse meshes lift a few per cent more, README "Mesh advice").
-//! assert!((peak - 714.0).abs() < 0.05 * 714.0, "{peak} N");
+//! assert!((peak.abs() - 714.0).abs() < 0.05 * 714.0, "{peak} N");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -98,9 +104,10 @@ pub mod kernel;
 pub mod log;
 pub mod numerics;
 pub mod output;
+pub mod pipeline;
 pub mod plot;
+pub mod progress;
 pub mod rfa;
-pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod statespace;

@@ -84,7 +84,7 @@ enum Command {
         /// Run only the sweep cases whose index (0-based) is i mod n, 0 <= i < n (one shard
         /// of a job array); writes sweep_summary.shard-i-of-n.json / .csv.
         #[arg(long, value_name = "I/N", value_parser = doublet::sweep::parse_shard)]
-        shard: Option<doublet::sweep::Shard>,
+        shard: Option<doublet::pipeline::sweep::Shard>,
         /// Stream the Rerun recording to a viewer (a running one, or `rerun` from PATH)
         /// instead of writing run.rrd; the file is written when no viewer can be had.
         #[arg(long)]
@@ -99,15 +99,15 @@ enum Command {
         /// Scenario file (TOML) with [structure], [flight] and [simulation] (as for `run`).
         file: PathBuf,
         /// File form: json (model.json), npz (model.npz) or mat (model.mat).
-        #[arg(long, value_name = "json|npz|mat")]
-        format: String,
+        #[arg(long, value_enum)]
+        format: cli::export::FormatArg,
         /// Output folder [default: logs/<scenario name>].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Reduce the model: balanced (truncation to --order N states, A must be stable) or
         /// modal (keep the eigenmodes with |λ| <= --band rad/s).
-        #[arg(long, value_name = "balanced|modal")]
-        reduce: Option<String>,
+        #[arg(long, value_enum)]
+        reduce: Option<cli::export::ReduceArg>,
         /// States kept by --reduce balanced (1 to the model's number of states).
         #[arg(long, value_name = "N", allow_negative_numbers = true)]
         order: Option<i64>,
@@ -145,7 +145,7 @@ fn main() -> ExitCode {
             reduce,
             order,
             band,
-        } => cli::export::command(&file, &format, out, reduce.as_deref(), order, band),
+        } => cli::export::command(&file, format, out, reduce, order, band),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

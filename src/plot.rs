@@ -4,6 +4,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use crate::files::OutputError;
+
 /// One curve: points, a legend label, and whether it is drawn dashed (imaginary parts).
 pub struct Series {
     pub label: String,
@@ -34,11 +36,11 @@ fn bounds(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
 
 impl Figure<'_> {
     /// Renders to an SVG string (written atomically by the caller).
-    pub fn render(&self) -> anyhow::Result<String> {
+    pub fn render(&self) -> Result<String, OutputError> {
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, (800, 520)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
+            root.fill(&WHITE).map_err(OutputError::encode)?;
             let all = self.series.iter().flat_map(|s| s.points.iter());
             let x = bounds(all.clone().map(|p| p.0));
             let y = bounds(all.map(|p| p.1));
@@ -48,20 +50,20 @@ impl Figure<'_> {
                 .x_label_area_size(45)
                 .y_label_area_size(65)
                 .build_cartesian_2d(x.0..x.1, y.0..y.1)
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
+                .map_err(OutputError::encode)?;
             chart
                 .configure_mesh()
                 .x_desc(self.x_label)
                 .y_desc(self.y_label)
                 .draw()
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
+                .map_err(OutputError::encode)?;
             for s in &self.series {
                 let colour = Palette99::pick(s.colour).to_rgba();
                 let legend_colour = colour;
                 if s.markers {
                     chart
                         .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, colour.filled())))
-                        .map_err(|e| anyhow::anyhow!("{e}"))?
+                        .map_err(OutputError::encode)?
                         .label(&s.label)
                         .legend(move |(x, y)| Circle::new((x + 10, y), 3, legend_colour.filled()));
                 } else if s.dashed {
@@ -72,7 +74,7 @@ impl Figure<'_> {
                             4,
                             colour.stroke_width(2),
                         ))
-                        .map_err(|e| anyhow::anyhow!("{e}"))?
+                        .map_err(OutputError::encode)?
                         .label(&s.label)
                         .legend(move |(x, y)| {
                             PathElement::new(
@@ -86,7 +88,7 @@ impl Figure<'_> {
                             s.points.iter().copied(),
                             colour.stroke_width(2),
                         ))
-                        .map_err(|e| anyhow::anyhow!("{e}"))?
+                        .map_err(OutputError::encode)?
                         .label(&s.label)
                         .legend(move |(x, y)| {
                             PathElement::new(
@@ -102,13 +104,13 @@ impl Figure<'_> {
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .draw()
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
-            root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
+                .map_err(OutputError::encode)?;
+            root.present().map_err(OutputError::encode)?;
         }
         Ok(svg)
     }
 
-    pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+    pub fn write(&self, path: &Path) -> Result<(), OutputError> {
         crate::files::write_atomic(path, self.render()?.as_bytes())
     }
 }

@@ -11,10 +11,11 @@ use serde::Deserialize;
 use crate::aero::gaf::GafLayout;
 use crate::aero::{AeroModel, Mode, ModeKind, Reduction};
 use crate::geometry::{ControlSurface, FRACTION_TOLERANCE, Mesh, SurfaceSpec, uniform_divisions};
+use crate::pipeline::{Case, DEFAULT_WING_FRAME_RATE, LogSettings, RunSetup};
 use crate::rfa::settings::{EntryWeight, LagChoice, LagRule, MAX_LAGS, RfaSettings, Weighting};
 use crate::sim::command::{Command, CommandError, CommandInput};
-use crate::sim::gust::{Gust, GustInput};
-pub use crate::statespace::Plant;
+use crate::sim::gust::GustInput;
+use crate::statespace::Plant;
 use crate::statespace::feedback::GainFile;
 use crate::statespace::{Actuator, ActuatorDynamics, Flight, GUST_COLUMN};
 use crate::structure;
@@ -124,17 +125,6 @@ pub struct LogInput {
     pub wing: Option<bool>,
     /// Wing frames per second of simulated time (default [`DEFAULT_WING_FRAME_RATE`]).
     pub wing_frame_rate: Option<f64>,
-}
-
-/// Default wing frames per simulated second: smooth replay of motions up to ~10 Hz.
-pub const DEFAULT_WING_FRAME_RATE: f64 = 30.0;
-
-/// The validated `[log]` table.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LogSettings {
-    pub wing: bool,
-    /// Frames per simulated second; a frame every round(1 / (rate dt)) steps, at least one.
-    pub wing_frame_rate: f64,
 }
 
 /// `[feedback]`.
@@ -290,109 +280,12 @@ pub struct EntryWeightInput {
     pub weight: f64,
 }
 
-// ---- The validated scenario --------------------------------------------------------------
-
-/// A validated scenario: the model and the frequencies to solve.
-#[derive(Debug, Clone)]
-pub struct Scenario {
-    pub name: String,
-    pub file: PathBuf,
-    /// `[reference] units`: every dimensional input and output is in it.
-    pub units: UnitSystem,
-    pub semichord: f64,
-    pub model: AeroModel,
-    pub reduced_frequencies: Vec<f64>,
-    /// Options of `doublet fit` (defaults when the file has no `[rfa]` table).
-    pub rfa: RfaSettings,
-    /// The structure and actuators, when the file has a `[structure]` table.
-    pub plant: Option<Plant>,
-    /// ρ of `[flight]` (in `units`), required with a `[structure]` table.
-    pub air_density: Option<f64>,
-    /// What `doublet run` needs: a `[structure]` table, `[flight]` with the airspeed and
-    /// `[simulation]` ([`Scenario::run_setup`] names what is missing).
-    pub run: Option<RunSetup>,
-    /// Why `run` is `None` on a scenario with a plant: (key, message).
-    run_missing: Option<(String, String)>,
-    /// The `[flutter]` table (needs `[structure]` and `[flight]`).
-    pub flutter: Option<crate::flutter::FlutterSettings>,
-}
-
-impl Scenario {
-    /// What `doublet flutter` solves, as plain values ([`crate::flutter::FlutterCase`]).
-    pub fn flutter_case(&self) -> Result<crate::flutter::FlutterCase<'_>, ScenarioError> {
-        let (Some(plant), Some(density)) = (&self.plant, self.air_density) else {
-            return Err(ScenarioError::Invalid {
-                file: self.file.clone(),
-                key: "structure".into(),
-                message: "missing: `doublet flutter` needs a [structure] table and [flight] \
-                          (density)"
-                    .into(),
-            });
-        };
-        Ok(crate::flutter::FlutterCase {
-            model: &self.model,
-            rfa: &self.rfa,
-            plant,
-            density,
-            semichord: self.semichord,
-            units: self.units,
-        })
-    }
-
-    /// The `[flutter]` table, or an error naming it.
-    pub fn flutter_settings(&self) -> Result<&crate::flutter::FlutterSettings, ScenarioError> {
-        self.flutter.as_ref().ok_or_else(|| ScenarioError::Invalid {
-            file: self.file.clone(),
-            key: "flutter".into(),
-            message: "missing: add a [flutter] table with airspeeds = [..] or airspeed_range = \
-                      [lo, hi]"
-                .into(),
-        })
-    }
-
-    /// The plant and the `doublet run` tables, or an error naming the missing key and what
-    /// the command needs (`command`: the command's name, for the message).
-    pub fn run_setup(&self, command: &str) -> Result<(&Plant, &RunSetup), ScenarioError> {
-        if let (Some(p), Some(r)) = (&self.plant, &self.run) {
-            return Ok((p, r));
-        }
-        let (key, message) = self.run_missing.clone().unwrap_or_else(|| {
-            (
-                "structure".into(),
-                "missing: a [structure] table (kind = \"section\", \"beam\" or \"modal\"), \
-                 [flight] and [simulation]"
-                    .into(),
-            )
-        });
-        Err(ScenarioError::Invalid {
-            file: self.file.clone(),
-            key,
-            message: format!("{message}; `doublet {command}` needs them"),
-        })
-    }
-}
-
-/// The validated `doublet run` tables (in the scenario's units).
-#[derive(Debug, Clone)]
-pub struct RunSetup {
-    pub flight: Flight,
-    pub duration: f64,
-    pub time_step: f64,
-    pub gust_start_time: f64,
-    pub gust: Option<Gust>,
-    /// (actuator index, command).
-    pub commands: Vec<(usize, Command)>,
-    /// The `[feedback]` gains (names resolved against the model at run time).
-    pub feedback: Option<GainFile>,
-    pub log: LogSettings,
-}
-
 /// Largest number of time steps of a simulation: every sample is kept in memory and logged
 /// (about 200 bytes a step in memory and 400 in timeseries.csv for the section model).
 pub const MAX_TIME_STEPS: f64 = 2e6;
 
 /// Reads, parses and validates a scenario file.
-pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+pub fn load(path: &Path) -> Result<Case, ScenarioError> {
     let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
         file: path.to_path_buf(),
         source,
@@ -401,7 +294,7 @@ pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
 }
 
 /// Parses and validates scenario text; `path` is used in messages and for the default name.
-pub fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
+pub fn parse(text: &str, path: &Path) -> Result<Case, ScenarioError> {
     let input: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
         file: path.to_path_buf(),
         message: e.to_string().trim_end().to_string(),
@@ -484,7 +377,7 @@ impl Validator<'_> {
         }
     }
 
-    fn scenario(&self, input: ScenarioFile) -> Checked<Scenario> {
+    fn scenario(&self, input: ScenarioFile) -> Checked<Case> {
         let name = match &input.name {
             Some(n) => self.run_name(n)?,
             None => {
@@ -549,7 +442,7 @@ impl Validator<'_> {
             }
             None => None,
         };
-        Ok(Scenario {
+        Ok(Case {
             name,
             file: self.file.to_path_buf(),
             units: self.units,

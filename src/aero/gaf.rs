@@ -56,9 +56,10 @@
 //! Columns: every mode in scenario order, gusts included (gusts move the air, not the wing,
 //! so they have no row).
 
-use indicatif::{ProgressBar, ProgressStyle};
 use num_complex::Complex64;
 use rayon::prelude::*;
+
+use crate::progress::Progress;
 
 use super::{AeroModel, FrequencyResult, ModeKind, Reduction};
 
@@ -280,22 +281,11 @@ impl GafLayout {
 pub const PARALLEL_K_MAX_UNKNOWNS: usize = 2000;
 
 /// Solves the DPM at every reduced frequency (in parallel for models up to
-/// [`PARALLEL_K_MAX_UNKNOWNS`], one LU each) and forms Q. A progress bar on stderr counts the
-/// frequencies when `progress` is set (indicatif hides it when stderr is not a terminal).
-pub fn sweep(model: &AeroModel, ks: &[f64], progress: bool) -> GafTable {
+/// [`PARALLEL_K_MAX_UNKNOWNS`], one LU each) and forms Q; `progress` counts the frequencies.
+pub fn sweep(model: &AeroModel, ks: &[f64], progress: &dyn Progress) -> GafTable {
     let layout = GafLayout::new(model);
-    let bar = if progress {
-        ProgressBar::new(ks.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{msg} [{bar:30}] {pos}/{len} k, {elapsed} elapsed, eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_message(format!("GAF, {} elements", model.mesh.elements.len()));
+    let message = format!("GAF, {} elements", model.mesh.elements.len());
+    progress.start(&message, ks.len() as u64, "k");
     let one = |&k: &f64| {
         let result = model.solve(k);
         let q = layout.evaluate(&result);
@@ -304,7 +294,7 @@ pub fn sweep(model: &AeroModel, ks: &[f64], progress: bool) -> GafTable {
             .iter()
             .map(|c| result.pressure[c.mode].clone())
             .collect();
-        bar.inc(1);
+        progress.advance(1);
         GafSample { k, q, pressure }
     };
     let unknowns = match model.reduction {
@@ -316,7 +306,7 @@ pub fn sweep(model: &AeroModel, ks: &[f64], progress: bool) -> GafTable {
     } else {
         ks.iter().map(one).collect()
     };
-    bar.finish_and_clear();
+    progress.finish();
     GafTable {
         mach: model.mach,
         layout,

@@ -11,6 +11,7 @@ pub mod resolution;
 use num_complex::Complex64;
 
 use crate::geometry::{ControlSurface, Mesh};
+use crate::progress::Progress;
 pub use aic::Reduction;
 pub use loads::{ModeLoads, StripLoad};
 pub use modes::{Mode, ModeKind};
@@ -43,6 +44,27 @@ pub struct FrequencyResult {
 }
 
 impl AeroModel {
+    /// Solves every reduced frequency one after another, in the order given (`doublet aero`;
+    /// [`gaf::sweep`] solves them in parallel); `progress` counts them.
+    pub fn solve_frequencies(
+        &self,
+        reduced_frequencies: &[f64],
+        progress: &dyn Progress,
+    ) -> Vec<FrequencyResult> {
+        let message = format!("DPM, {} elements", self.mesh.elements.len());
+        progress.start(&message, reduced_frequencies.len() as u64, "k");
+        let results = reduced_frequencies
+            .iter()
+            .map(|&k| {
+                let r = self.solve(k);
+                progress.advance(1);
+                r
+            })
+            .collect();
+        progress.finish();
+        results
+    }
+
     /// Solves Eq. (15) for all modes at one reduced frequency, with one LU factorisation.
     pub fn solve(&self, reduced_frequency: f64) -> FrequencyResult {
         let k = reduced_frequency;

@@ -12,15 +12,17 @@ pub fn command(
     out: Option<PathBuf>,
     no_files: bool,
 ) -> anyhow::Result<()> {
-    let scenario = scenario::load(file)?;
-    for w in resolution::mesh_warnings(&scenario.model.mesh, &scenario.reduced_frequencies) {
-        eprintln!("warning: {}: {w}", scenario.file.display());
+    let case = scenario::load(file)?;
+    for w in resolution::mesh_warnings(&case.model.mesh, &case.reduced_frequencies) {
+        eprintln!("warning: {}: {w}", case.file.display());
     }
-    let results = report::sweep(&scenario);
-    let summary = report::AeroReport::new(&scenario, &results);
+    let results = case
+        .model
+        .solve_frequencies(&case.reduced_frequencies, &super::progress::Bars::default());
+    let summary = report::AeroReport::new(&case, &results);
     if !no_files {
-        let dir = super::output_dir(out, &scenario.name);
-        report::write_files(&dir, &scenario, &results, &summary)?;
+        let dir = super::output_dir(out, &case.name);
+        report::write_files(&dir, &case, &results, &summary)?;
         if !json {
             println!("wrote {}", dir.display());
         }

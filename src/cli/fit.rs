@@ -2,8 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
-use doublet::output::fit::{check_row_names, fit_json, header, table, write_files};
+use doublet::output::fit::{fit_json, header, table, write_files};
 use doublet::rfa::Samples;
 use doublet::scenario;
 
@@ -13,17 +12,20 @@ pub fn command(
     out: Option<PathBuf>,
     no_files: bool,
 ) -> anyhow::Result<()> {
-    let scenario = scenario::load(file)?;
-    check_row_names(&scenario, file)?;
-    let ks = scenario.rfa.k_samples();
-    let table_data = doublet::aero::gaf::sweep(&scenario.model, &ks, true);
-    let samples = Samples::from_gaf(&table_data);
-    let fit = doublet::rfa::fit(&samples, &scenario.rfa)
-        .with_context(|| format!("{}", file.display()))?;
+    let case = scenario::load(file)?;
+    case.check_row_names()?;
+    let gaf = doublet::aero::gaf::sweep(
+        &case.model,
+        &case.rfa.k_samples(),
+        &super::progress::Bars::default(),
+    );
+    // Only the GAF fit: `doublet fit` draws no wing, so no element pressures.
+    let fit = doublet::rfa::fit(&Samples::from_gaf(&gaf), &case.rfa)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
     super::warn(&fit.warnings);
-    let report = fit_json(&fit, header(&scenario));
+    let report = fit_json(&fit, header(&case));
     if !no_files {
-        let dir = super::output_dir(out, &scenario.name);
+        let dir = super::output_dir(out, &case.name);
         write_files(&dir, &fit, &report)?;
         if !json {
             println!("wrote {}", dir.display());
@@ -32,7 +34,7 @@ pub fn command(
     if json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
-        print!("{}", table(&fit, &scenario.name));
+        print!("{}", table(&fit, &case.name));
     }
     Ok(())
 }

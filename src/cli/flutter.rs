@@ -2,9 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use doublet::flutter::analyse;
 use doublet::output::flutter::{table, to_json, write_files};
+use doublet::progress::{Progress, Silent};
 use doublet::scenario;
 
 pub fn command(
@@ -13,16 +13,17 @@ pub fn command(
     out: Option<PathBuf>,
     no_files: bool,
 ) -> anyhow::Result<()> {
-    let scenario = scenario::load(file)?;
-    let settings = scenario.flutter_settings()?;
-    let case = scenario.flutter_case()?;
-    let result =
-        analyse(&case, settings, !json).with_context(|| scenario.file.display().to_string())?;
+    let case = scenario::load(file)?;
+    let settings = case.flutter_settings()?;
+    let bars = super::progress::Bars::default();
+    let progress: &dyn Progress = if json { &Silent } else { &bars };
+    let result = analyse(&case.flutter_case()?, settings, progress)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", case.file.display()))?;
     super::warn(&result.warnings);
-    let value = to_json(&scenario, &result);
+    let value = to_json(&case, &result);
     if !no_files {
-        let dir = super::output_dir(out, &scenario.name);
-        super::warn(&write_files(&dir, &scenario, &result)?);
+        let dir = super::output_dir(out, &case.name);
+        super::warn(&write_files(&dir, &case, &result)?);
         if !json {
             println!("wrote {}", dir.display());
         }
@@ -30,7 +31,7 @@ pub fn command(
     if json {
         println!("{}", serde_json::to_string(&value)?);
     } else {
-        print!("{}", table(&scenario, &result));
+        print!("{}", table(&case, &result));
     }
     Ok(())
 }

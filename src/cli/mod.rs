@@ -6,6 +6,7 @@ pub mod aero;
 pub mod export;
 pub mod fit;
 pub mod flutter;
+pub mod progress;
 pub mod run;
 
 use std::path::{Path, PathBuf};
@@ -27,7 +28,7 @@ pub fn output_dir(out: Option<PathBuf>, name: &str) -> PathBuf {
 }
 
 /// Prints warnings on stderr, each on its own line.
-pub fn warn(warnings: &[String]) {
+pub fn warn(warnings: &[impl std::fmt::Display]) {
     for w in warnings {
         eprintln!("warning: {w}");
     }

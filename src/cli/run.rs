@@ -5,10 +5,11 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::bail;
-use doublet::output::run::write_files_to;
-use doublet::run::simulate;
+use doublet::output::run::{write_files, write_files_to};
+use doublet::output::sweep::{merge, summary_json, summary_text, write_summary};
+use doublet::pipeline::sweep::{self, Shard};
 use doublet::scenario;
-use doublet::sweep::{Shard, load, merge, run_sweep, summary_text};
+use doublet::sweep::load;
 
 /// `doublet run FILE [--out DIR] [--shard i/n] [--spawn]`: a sweep when the file has
 /// `[sweep]`, else one run.
@@ -38,8 +39,35 @@ pub fn command(
     }
     let stop = super::interrupt_flag();
     let dir = super::output_dir(out, &sweep.name);
-    let outcome = run_sweep(&sweep, &dir, shard, true, stop)?;
-    for (case, ws) in &outcome.warnings {
+    let run = sweep::run(
+        &sweep,
+        shard,
+        &super::progress::Bars::default(),
+        stop,
+        |case, result| write_files(&dir.join(&case.name), &case.case, result),
+    )?;
+    let summary = summary_json(
+        &sweep.name,
+        &sweep.file.display().to_string(),
+        &sweep.parameter,
+        sweep.cases.len(),
+        shard,
+        &run.rows,
+    );
+    let stem = match shard {
+        Some(s) => format!("sweep_summary.{}", s.suffix()),
+        None => "sweep_summary".to_string(),
+    };
+    write_summary(&dir, &stem, &summary, &run.rows)?;
+    if !run.errors.is_empty() {
+        bail!(
+            "{} of {} cases failed (the others are written):\n{}",
+            run.errors.len(),
+            run.selected,
+            run.errors.join("\n")
+        );
+    }
+    for (case, ws) in &run.warnings {
         for w in ws {
             eprintln!("warning: {case}: {w}");
         }
@@ -54,11 +82,11 @@ pub fn command(
         shard
             .map(|s| format!(" (shard {}/{})", s.index, s.count))
             .unwrap_or_default(),
-        outcome.rows.len(),
-        outcome.fits,
-        if outcome.fits == 1 { "" } else { "s" }
+        run.rows.len(),
+        run.fits,
+        if run.fits == 1 { "" } else { "s" }
     );
-    text.push_str(&summary_text(&outcome.summary));
+    text.push_str(&summary_text(&summary));
     let _ = writeln!(text, "wrote {}", dir.display());
     let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
     Ok(())
@@ -84,18 +112,18 @@ fn single(file: &Path, out: Option<PathBuf>, spawn: bool) -> anyhow::Result<()> 
     // Installed first, so that Ctrl-C during the sweep and fit stops before the first step and
     // still writes the files.
     let stop = super::interrupt_flag();
-    let scenario = scenario::load(file)?;
-    let result = simulate(&scenario, true, stop)?;
+    let case = scenario::load(file)?;
+    let result = case.simulate(None, &super::progress::Bars::default(), stop)?;
     super::warn(&result.warnings);
-    let dir = super::output_dir(out, &scenario.name);
-    super::warn(&write_files_to(&dir, &scenario, &result, spawn)?);
+    let dir = super::output_dir(out, &case.name);
+    super::warn(&write_files_to(&dir, &case, &result, spawn)?);
     let m = &result.model;
     let mut text = String::new();
     let _ = writeln!(
         text,
         "{}: {} states, {} inputs, {} outputs; largest eigenvalue real part {:.4} 1/s; \
          simulated {} s{}",
-        scenario.name,
+        case.name,
         m.states.len(),
         m.inputs.len(),
         m.outputs.len(),

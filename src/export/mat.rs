@@ -20,9 +20,8 @@
 //! as 1 x n rows, name lists as n x 1 cell arrays of char rows (`model.states{3}`), text as a
 //! char row.
 
-use anyhow::bail;
-
 use super::{Data, Variable};
+use crate::files::OutputError;
 
 const MI_INT8: u32 = 1;
 const MI_INT32: u32 = 5;
@@ -36,9 +35,9 @@ const MX_CHAR_CLASS: u32 = 4;
 const MX_DOUBLE_CLASS: u32 = 6;
 
 /// "Data Element Format": tag, data, padding to 8 bytes.
-fn element(out: &mut Vec<u8>, data_type: u32, data: &[u8]) -> anyhow::Result<()> {
+fn element(out: &mut Vec<u8>, data_type: u32, data: &[u8]) -> Result<(), OutputError> {
     let len = u32::try_from(data.len())
-        .map_err(|_| anyhow::anyhow!("a MAT-file data element is limited to 4 GiB"))?;
+        .map_err(|_| OutputError::encode("a MAT-file data element is limited to 4 GiB"))?;
     out.extend_from_slice(&data_type.to_le_bytes());
     out.extend_from_slice(&len.to_le_bytes());
     out.extend_from_slice(data);
@@ -47,13 +46,14 @@ fn element(out: &mut Vec<u8>, data_type: u32, data: &[u8]) -> anyhow::Result<()>
 }
 
 /// One miMATRIX element: flags, dimensions, name, then `body` (the data subelements).
-fn matrix(name: &str, class: u32, dims: &[usize], body: &[u8]) -> anyhow::Result<Vec<u8>> {
+fn matrix(name: &str, class: u32, dims: &[usize], body: &[u8]) -> Result<Vec<u8>, OutputError> {
     let mut inner = Vec::new();
     let flags: Vec<u8> = [class, 0].iter().flat_map(|v| v.to_le_bytes()).collect();
     element(&mut inner, MI_UINT32, &flags)?;
     let mut d = Vec::new();
     for &n in dims {
-        let n = i32::try_from(n).map_err(|_| anyhow::anyhow!("dimension {n} too large"))?;
+        let n = i32::try_from(n)
+            .map_err(|_| OutputError::encode(format!("dimension {n} too large")))?;
         d.extend_from_slice(&n.to_le_bytes());
     }
     element(&mut inner, MI_INT32, &d)?;
@@ -64,7 +64,12 @@ fn matrix(name: &str, class: u32, dims: &[usize], body: &[u8]) -> anyhow::Result
     Ok(out)
 }
 
-fn double(name: &str, rows: usize, cols: usize, column_major: &[f64]) -> anyhow::Result<Vec<u8>> {
+fn double(
+    name: &str,
+    rows: usize,
+    cols: usize,
+    column_major: &[f64],
+) -> Result<Vec<u8>, OutputError> {
     let bytes: Vec<u8> = column_major.iter().flat_map(|v| v.to_le_bytes()).collect();
     let mut body = Vec::new();
     element(&mut body, MI_DOUBLE, &bytes)?;
@@ -72,7 +77,7 @@ fn double(name: &str, rows: usize, cols: usize, column_major: &[f64]) -> anyhow:
 }
 
 /// A 1 x n char row (0 x 0 for an empty string, as MATLAB stores '').
-fn char_row(name: &str, s: &str) -> anyhow::Result<Vec<u8>> {
+fn char_row(name: &str, s: &str) -> Result<Vec<u8>, OutputError> {
     let mut body = Vec::new();
     let n = if s.is_ascii() {
         element(&mut body, MI_UTF8, s.as_bytes())?;
@@ -88,19 +93,21 @@ fn char_row(name: &str, s: &str) -> anyhow::Result<Vec<u8>> {
 }
 
 /// A MATLAB variable name: a letter, then letters, digits and underscores, at most 63.
-fn check_name(name: &str) -> anyhow::Result<()> {
+fn check_name(name: &str) -> Result<(), OutputError> {
     let mut c = name.chars();
     let ok = c.next().is_some_and(|f| f.is_ascii_alphabetic())
         && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
         && name.len() <= 63;
     if !ok {
-        bail!("`{name}` is not a MATLAB variable name");
+        return Err(OutputError::encode(format!(
+            "`{name}` is not a MATLAB variable name"
+        )));
     }
     Ok(())
 }
 
 /// The miMATRIX element of one variable.
-pub fn variable_bytes(v: &Variable) -> anyhow::Result<Vec<u8>> {
+pub fn variable_bytes(v: &Variable) -> Result<Vec<u8>, OutputError> {
     check_name(&v.name)?;
     match &v.data {
         Data::Matrix(m) => double(&v.name, m.nrows(), m.ncols(), m.as_slice()),
@@ -119,7 +126,7 @@ pub fn variable_bytes(v: &Variable) -> anyhow::Result<Vec<u8>> {
 }
 
 /// The whole MAT-file of `vars`.
-pub fn mat_bytes(vars: &[Variable]) -> anyhow::Result<Vec<u8>> {
+pub fn mat_bytes(vars: &[Variable]) -> Result<Vec<u8>, OutputError> {
     let mut out = Vec::new();
     // "MAT-File Header Format": text (116 bytes, space padded), subsystem offset, version, "IM".
     let text = format!(

@@ -1,5 +1,5 @@
 //! `doublet export`: the continuous state space x' = A x + B u, y = C x + D u of a scenario
-//! with a `[structure]` table ([`crate::run::build_model`]: GAF sweep, Roger fit, assembly; no
+//! with a `[structure]` table ([`crate::pipeline::Case::build_model`]: GAF sweep, Roger fit, assembly; no
 //! time simulation) in a file for control-law design scripts:
 //!
 //! - `model.json` (`--format json`): exactly the `model.json` of `doublet run`
@@ -27,9 +27,10 @@ use std::path::{Path, PathBuf};
 use nalgebra::DMatrix;
 use serde_json::Value;
 
-use crate::files::write_atomic;
+use crate::files::{OutputError, write_atomic};
+use crate::pipeline::{Case, PipelineError};
+use crate::progress::Progress;
 use crate::rfa::Fit;
-use crate::scenario::Scenario;
 use crate::statespace::{Signal, StateSpace};
 
 pub use reduce::{ReducedModel, Truncation};
@@ -43,18 +44,6 @@ pub enum Format {
 }
 
 impl Format {
-    /// Parses `--format`.
-    pub fn parse(s: &str) -> Result<Format, String> {
-        match s {
-            "json" => Ok(Format::Json),
-            "npz" => Ok(Format::Npz),
-            "mat" => Ok(Format::Mat),
-            other => Err(format!(
-                "`--format`: unknown format `{other}`; allowed: json, npz, mat"
-            )),
-        }
-    }
-
     /// The file name written for this format.
     pub fn file_name(self) -> &'static str {
         match self {
@@ -62,77 +51,6 @@ impl Format {
             Format::Npz => "model.npz",
             Format::Mat => "model.mat",
         }
-    }
-}
-
-/// Parses `--reduce`, `--order` and `--band` (the order's upper limit, the model's number of
-/// states, is checked by [`reduce::reduce`]).
-pub fn parse_reduction(
-    reduce: Option<&str>,
-    order: Option<i64>,
-    band: Option<f64>,
-) -> Result<Option<Truncation>, String> {
-    match reduce {
-        None => {
-            if order.is_some() || band.is_some() {
-                return Err(format!(
-                    "`--{}` needs `--reduce`; allowed: `--reduce balanced --order N` or \
-                     `--reduce modal --band RAD_PER_S`",
-                    if order.is_some() { "order" } else { "band" }
-                ));
-            }
-            Ok(None)
-        }
-        Some("balanced") => {
-            if band.is_some() {
-                return Err(
-                    "`--band` is for `--reduce modal`; `--reduce balanced` takes \
-                            `--order N`"
-                        .into(),
-                );
-            }
-            let Some(order) = order else {
-                return Err(
-                    "`--reduce balanced` needs `--order N` (the number of states to \
-                            keep, 1..=the model's states)"
-                        .into(),
-                );
-            };
-            if order < 1 {
-                return Err(format!(
-                    "`--order` must be at least 1 (the number of states to keep), got {order}"
-                ));
-            }
-            Ok(Some(Truncation::Balanced {
-                order: order as usize,
-            }))
-        }
-        Some("modal") => {
-            if order.is_some() {
-                return Err(
-                    "`--order` is for `--reduce balanced`; `--reduce modal` takes \
-                            `--band RAD_PER_S`"
-                        .into(),
-                );
-            }
-            let Some(band) = band else {
-                return Err(
-                    "`--reduce modal` needs `--band RAD_PER_S` (keep the eigenmodes \
-                            with |λ| <= band)"
-                        .into(),
-                );
-            };
-            if !(band.is_finite() && band > 0.0) {
-                return Err(format!(
-                    "`--band` must be a positive, finite frequency in rad/s, got {band}"
-                ));
-            }
-            Ok(Some(Truncation::Modal { band }))
-        }
-        Some(other) => Err(format!(
-            "`--reduce`: unknown method `{other}`; allowed: balanced (with --order N), modal \
-             (with --band RAD_PER_S)"
-        )),
     }
 }
 
@@ -168,29 +86,31 @@ pub struct Export {
 }
 
 impl Export {
-    /// Builds the model of `scenario` (GAF sweep, fit, state space) and reduces it if asked.
+    /// Builds the model of `case` (GAF sweep, fit, state space) and reduces it if asked.
     pub fn build(
-        scenario: &Scenario,
+        case: &Case,
         method: Option<Truncation>,
-        progress: bool,
-    ) -> anyhow::Result<Export> {
+        progress: &dyn Progress,
+    ) -> Result<Export, PipelineError> {
         // The state space at the run's flight condition, with its time step.
-        scenario.run_setup("export")?;
-        let (model, fit) = crate::run::build_model(scenario, progress)?;
-        Export::from_model(scenario, model, fit, method)
+        case.run_setup("export")?;
+        let (model, fit) = case.build_model(progress)?;
+        Export::from_model(case, model, fit, method)
     }
 
     /// [`Export::build`] from an already built model.
     pub fn from_model(
-        scenario: &Scenario,
+        case: &Case,
         model: StateSpace,
         fit: Fit,
         method: Option<Truncation>,
-    ) -> anyhow::Result<Export> {
+    ) -> Result<Export, PipelineError> {
         let reduction = match method {
             Some(m) => Some(
-                reduce::reduce(&model, m)
-                    .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.file.display()))?,
+                reduce::reduce(&model, m).map_err(|e| PipelineError::Reduction {
+                    file: case.file.clone(),
+                    error: e.into(),
+                })?,
             ),
             None => None,
         };
@@ -206,8 +126,8 @@ impl Export {
     }
 
     /// The model.json object: `doublet run`'s, plus `reduction` when reduced.
-    pub fn json(&self, scenario: &Scenario) -> Value {
-        let mut v = crate::output::run::model_value(scenario, &self.model, &self.fit);
+    pub fn json(&self, case: &Case) -> Value {
+        let mut v = crate::output::run::model_value(case, &self.model, &self.fit);
         if let (Some(r), Some(map)) = (&self.reduction, v.as_object_mut()) {
             map.insert("reduction".into(), r.to_json());
         }
@@ -215,7 +135,7 @@ impl Export {
     }
 
     /// The variables of the npz and mat forms (module documentation).
-    pub fn variables(&self, scenario: &Scenario) -> Vec<Variable> {
+    pub fn variables(&self, case: &Case) -> Vec<Variable> {
         let m = &self.model;
         let names = |s: &[Signal]| Data::Strings(s.iter().map(|s| s.name.clone()).collect());
         let units = |s: &[Signal]| Data::Strings(s.iter().map(|s| s.unit.clone()).collect());
@@ -236,7 +156,7 @@ impl Export {
                 Data::Vector(self.fit.gust_lags.clone().unwrap_or_default()),
             ),
         ];
-        if let Some(s) = &scenario.run {
+        if let Some(s) = &case.run {
             v.extend([
                 var("airspeed", Data::Scalar(s.flight.airspeed)),
                 var("density", Data::Scalar(s.flight.density)),
@@ -247,9 +167,9 @@ impl Export {
                 ),
             ]);
         }
-        v.push(var("mach", Data::Scalar(scenario.model.mach)));
-        v.push(var("semichord", Data::Scalar(scenario.semichord)));
-        if let Some(s) = &scenario.run {
+        v.push(var("mach", Data::Scalar(case.model.mach)));
+        v.push(var("semichord", Data::Scalar(case.semichord)));
+        if let Some(s) = &case.run {
             v.push(var("time_step", Data::Scalar(s.time_step)));
         }
         if let Some(r) = &self.reduction {
@@ -288,35 +208,30 @@ impl Export {
     }
 
     /// The bytes of one file form.
-    pub fn bytes(&self, scenario: &Scenario, format: Format) -> anyhow::Result<Vec<u8>> {
+    pub fn bytes(&self, case: &Case, format: Format) -> Result<Vec<u8>, OutputError> {
         Ok(match format {
             // The same serialisation as `doublet run`'s model.json.
-            Format::Json => serde_json::to_string_pretty(&self.json(scenario))?.into_bytes(),
-            Format::Npz => npz::npz_bytes(&self.variables(scenario))?,
-            Format::Mat => mat::mat_bytes(&self.variables(scenario))?,
+            Format::Json => serde_json::to_string_pretty(&self.json(case))?.into_bytes(),
+            Format::Npz => npz::npz_bytes(&self.variables(case))?,
+            Format::Mat => mat::mat_bytes(&self.variables(case))?,
         })
     }
 
     /// Writes `dir/model.<ext>` atomically and returns its path.
-    pub fn write(
-        &self,
-        dir: &Path,
-        scenario: &Scenario,
-        format: Format,
-    ) -> anyhow::Result<PathBuf> {
+    pub fn write(&self, dir: &Path, case: &Case, format: Format) -> Result<PathBuf, OutputError> {
         let path = dir.join(format.file_name());
-        write_atomic(&path, &self.bytes(scenario, format)?)?;
+        write_atomic(&path, &self.bytes(case, format)?)?;
         Ok(path)
     }
 
     /// The printed summary.
-    pub fn summary(&self, scenario: &Scenario, path: &Path) -> String {
+    pub fn summary(&self, case: &Case, path: &Path) -> String {
         let m = &self.model;
         let mut s = String::new();
         let _ = writeln!(
             s,
             "{}: {} states, {} inputs, {} outputs",
-            scenario.name,
+            case.name,
             m.states.len(),
             m.inputs.len(),
             m.outputs.len()

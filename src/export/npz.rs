@@ -13,16 +13,16 @@
 //! header, § 4.3.12 central directory header, § 4.3.16 end of central directory record;
 //! CRC-32 of § 4.4.7 by `crc32fast`). No ZIP64: members and archive stay below 4 GiB.
 
-use anyhow::{Context, bail};
 use npyz::WriterBuilder;
 
 use super::{Data, Variable};
+use crate::files::OutputError;
 
 /// The NPY bytes of `values` (`T`'s own dtype) in C order with `shape`.
 fn numbers<T: npyz::AutoSerialize>(
     shape: &[u64],
     values: impl IntoIterator<Item = T>,
-) -> anyhow::Result<Vec<u8>> {
+) -> Result<Vec<u8>, OutputError> {
     let mut buf = Vec::new();
     let mut w = npyz::WriteOptions::<T>::new()
         .default_dtype()
@@ -35,7 +35,7 @@ fn numbers<T: npyz::AutoSerialize>(
 }
 
 /// The NPY bytes of `<U{longest}` strings with `shape`.
-fn strings(shape: &[u64], values: &[&str]) -> anyhow::Result<Vec<u8>> {
+fn strings(shape: &[u64], values: &[&str]) -> Result<Vec<u8>, OutputError> {
     let width = values.iter().map(|s| s.chars().count()).max().unwrap_or(0);
     let mut buf = Vec::new();
     let mut w = npyz::WriteOptions::<str>::new()
@@ -51,7 +51,7 @@ fn strings(shape: &[u64], values: &[&str]) -> anyhow::Result<Vec<u8>> {
 }
 
 /// The NPY bytes of one variable.
-pub fn npy_bytes(data: &Data) -> anyhow::Result<Vec<u8>> {
+pub fn npy_bytes(data: &Data) -> Result<Vec<u8>, OutputError> {
     match data {
         // C order: row by row (nalgebra stores columns, so index explicitly).
         Data::Matrix(m) => numbers(
@@ -70,10 +70,10 @@ pub fn npy_bytes(data: &Data) -> anyhow::Result<Vec<u8>> {
 }
 
 /// `<U{n}` (numpy's smallest unicode width is 1, also for empty strings).
-fn unicode_dtype(chars: usize) -> anyhow::Result<npyz::DType> {
+fn unicode_dtype(chars: usize) -> Result<npyz::DType, OutputError> {
     let ts: npyz::TypeStr = format!("<U{}", chars.max(1))
         .parse()
-        .map_err(|e| anyhow::anyhow!("bad unicode dtype: {e}"))?;
+        .map_err(|e| OutputError::encode(format!("bad unicode dtype: {e}")))?;
     Ok(npyz::DType::Plain(ts))
 }
 
@@ -91,16 +91,21 @@ const DOS_TIME: u16 = 0;
 const DOS_DATE: u16 = (1 << 5) | 1;
 
 /// The whole .npz archive of `vars` (member `<name>.npy` per variable).
-pub fn npz_bytes(vars: &[Variable]) -> anyhow::Result<Vec<u8>> {
+pub fn npz_bytes(vars: &[Variable]) -> Result<Vec<u8>, OutputError> {
     let mut out = Vec::new();
     let mut central = Vec::new();
-    let count = u16::try_from(vars.len()).context("too many arrays for a zip without ZIP64")?;
+    let count = u16::try_from(vars.len())
+        .map_err(|_| OutputError::encode("too many arrays for a zip without ZIP64"))?;
     for v in vars {
-        let data = npy_bytes(&v.data).with_context(|| format!("array `{}`", v.name))?;
+        let data = npy_bytes(&v.data)
+            .map_err(|e| OutputError::encode(format!("array `{}`: {e}", v.name)))?;
         let name = npyz::npz::file_name_from_array_name(&v.name);
-        let offset = u32::try_from(out.len()).context("npz larger than 4 GiB")?;
-        let size = u32::try_from(data.len()).context("array larger than 4 GiB")?;
-        let name_len = u16::try_from(name.len()).context("array name too long")?;
+        let offset =
+            u32::try_from(out.len()).map_err(|_| OutputError::encode("npz larger than 4 GiB"))?;
+        let size = u32::try_from(data.len())
+            .map_err(|_| OutputError::encode("array larger than 4 GiB"))?;
+        let name_len =
+            u16::try_from(name.len()).map_err(|_| OutputError::encode("array name too long"))?;
         let crc = crc32fast::hash(&data);
         // § 4.3.7 local file header.
         u32le(&mut out, 0x0403_4b50);
@@ -136,8 +141,10 @@ pub fn npz_bytes(vars: &[Variable]) -> anyhow::Result<Vec<u8>> {
         u32le(&mut central, offset); // offset of the local header
         central.extend_from_slice(name.as_bytes());
     }
-    let cd_offset = u32::try_from(out.len()).context("npz larger than 4 GiB")?;
-    let cd_size = u32::try_from(central.len()).context("npz larger than 4 GiB")?;
+    let cd_offset =
+        u32::try_from(out.len()).map_err(|_| OutputError::encode("npz larger than 4 GiB"))?;
+    let cd_size =
+        u32::try_from(central.len()).map_err(|_| OutputError::encode("npz larger than 4 GiB"))?;
     out.extend_from_slice(&central);
     // § 4.3.16 end of central directory record.
     u32le(&mut out, 0x0605_4b50);
@@ -149,7 +156,7 @@ pub fn npz_bytes(vars: &[Variable]) -> anyhow::Result<Vec<u8>> {
     u32le(&mut out, cd_offset);
     u16le(&mut out, 0); // comment length
     if out.len() > u32::MAX as usize {
-        bail!("npz larger than 4 GiB");
+        return Err(OutputError::encode("npz larger than 4 GiB"));
     }
     Ok(out)
 }

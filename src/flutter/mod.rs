@@ -23,9 +23,31 @@ use num_complex::Complex64;
 
 use crate::aero::AeroModel;
 use crate::numerics::generalized_eigen;
+use crate::progress::{Progress, Silent};
+use crate::rfa::RfaError;
 use crate::rfa::settings::RfaSettings;
 use crate::statespace::Plant;
 use crate::units::UnitSystem;
+
+/// What can stop a flutter solution.
+#[derive(Debug, thiserror::Error)]
+pub enum FlutterError {
+    #[error("`flutter.airspeeds`: give airspeeds > 0 (true airspeeds)")]
+    Airspeeds,
+    #[error("the structural mass matrix is not positive definite")]
+    MassNotPositiveDefinite,
+    #[error("the eigen method needs the fit")]
+    NoFit,
+    /// Roger's fit of the eigen method.
+    #[error("{0}")]
+    Fit(RfaError),
+    /// The state space of the eigen method at an airspeed.
+    #[error("{0}")]
+    Eigen(String),
+    /// The p-k model of the samples.
+    #[error("{0}")]
+    Pk(String),
+}
 
 /// Largest number of airspeeds in `[flutter]`.
 pub const MAX_AIRSPEEDS: usize = 2000;
@@ -117,9 +139,9 @@ pub fn damping_of(p: Complex64) -> f64 {
 pub fn in_vacuo(
     mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
-) -> anyhow::Result<(Vec<f64>, DMatrix<f64>)> {
-    let (values, shapes) = generalized_eigen(stiffness, mass)
-        .ok_or_else(|| anyhow::anyhow!("the structural mass matrix is not positive definite"))?;
+) -> Result<(Vec<f64>, DMatrix<f64>), FlutterError> {
+    let (values, shapes) =
+        generalized_eigen(stiffness, mass).ok_or(FlutterError::MassNotPositiveDefinite)?;
     Ok((values.iter().map(|l| l.max(0.0).sqrt()).collect(), shapes))
 }
 
@@ -180,7 +202,7 @@ impl FlutterResult {
 
 /// The aeroelastic system of `doublet flutter`, as plain values: the DPM model (mesh, modes,
 /// Mach), the `[rfa]` settings (its k samples and Roger fit), the plant, the air density and
-/// the units ([`crate::scenario::Scenario::flutter_case`] builds it from a scenario file).
+/// the units ([`crate::pipeline::Case::flutter_case`] builds it from a scenario file).
 #[derive(Debug, Clone, Copy)]
 pub struct FlutterCase<'a> {
     pub model: &'a AeroModel,
@@ -198,15 +220,15 @@ pub struct FlutterCase<'a> {
 pub fn analyse(
     case: &FlutterCase,
     settings: &FlutterSettings,
-    progress: bool,
-) -> anyhow::Result<FlutterResult> {
+    progress: &dyn Progress,
+) -> Result<FlutterResult, FlutterError> {
     let rfa_k = case.rfa.k_samples();
     let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
     let samples = (settings.method.eigen() || pk_k == rfa_k).then(|| {
         crate::rfa::Samples::from_gaf(&crate::aero::gaf::sweep(case.model, &rfa_k, progress))
     });
     let fit = match (&samples, settings.method.eigen()) {
-        (Some(s), true) => Some(crate::rfa::fit(s, case.rfa)?),
+        (Some(s), true) => Some(crate::rfa::fit(s, case.rfa).map_err(FlutterError::Fit)?),
         _ => None,
     };
     solve(case, settings, samples.as_ref(), fit.as_ref(), progress)
@@ -218,8 +240,8 @@ pub fn analyse_fitted(
     case: &FlutterCase,
     settings: &FlutterSettings,
     fit: &crate::rfa::Fit,
-) -> anyhow::Result<FlutterResult> {
-    solve(case, settings, Some(&fit.samples), Some(fit), false)
+) -> Result<FlutterResult, FlutterError> {
+    solve(case, settings, Some(&fit.samples), Some(fit), &Silent)
 }
 
 /// Adds a warning unless it is there already (the mesh's warnings reach the result through
@@ -237,10 +259,10 @@ fn solve(
     settings: &FlutterSettings,
     rfa_samples: Option<&crate::rfa::Samples>,
     fit: Option<&crate::rfa::Fit>,
-    progress: bool,
-) -> anyhow::Result<FlutterResult> {
+    progress: &dyn Progress,
+) -> Result<FlutterResult, FlutterError> {
     if settings.airspeeds.is_empty() || settings.airspeeds.iter().any(|u| u.is_nan() || *u <= 0.0) {
-        anyhow::bail!("`flutter.airspeeds`: give airspeeds > 0 (true airspeeds)");
+        return Err(FlutterError::Airspeeds);
     }
     let (plant, density) = (case.plant, case.density);
     let (in_vacuo, _) = in_vacuo(&plant.structure.mass, &plant.structure.stiffness)?;
@@ -263,14 +285,14 @@ fn solve(
         push_once(&mut result.warnings, w);
     }
     if settings.method.eigen() {
-        let fit = fit.ok_or_else(|| anyhow::anyhow!("the eigen method needs the fit"))?;
+        let fit = fit.ok_or(FlutterError::NoFit)?;
         result.fit_error = Some((fit.overall.max_rel, fit.overall.rms_rel));
         result.lags = fit.lags.clone();
         for w in &fit.warnings {
             push_once(&mut result.warnings, w);
         }
         let r =
-            eigen::solve(case, fit, &settings.airspeeds, &in_vacuo).map_err(anyhow::Error::msg)?;
+            eigen::solve(case, fit, &settings.airspeeds, &in_vacuo).map_err(FlutterError::Eigen)?;
         result.eigen = Some(r);
     }
     if settings.method.pk() {
@@ -287,7 +309,7 @@ fn solve(
                 &own
             }
         };
-        let model = pk::PkModel::new(case, samples).map_err(anyhow::Error::msg)?;
+        let model = pk::PkModel::new(case, samples).map_err(FlutterError::Pk)?;
         result.pk_k = pk_k;
         result.pk = Some(model.solve(&settings.airspeeds, &in_vacuo));
     }

@@ -8,8 +8,8 @@
 //! [`AERO_STATES`] (Roger's lag states `lag.<column>.<j>`, the state vector's entries).
 //! Field names are the signal names with `.` replaced by `_`.
 
-use crate::run::RunResult;
-use crate::scenario::Scenario;
+use crate::pipeline::Case;
+use crate::pipeline::{RunResult, RunWarning};
 use crate::sim::gust::Gust;
 
 pub const STRUCTURE: &str = "/structure";
@@ -145,10 +145,10 @@ pub struct Event {
 /// The events of a run, in time order: the gust onset, the peak root bending moment (or
 /// lift), a flutter warning when the model is unstable at the flight condition, and the
 /// run's warnings.
-pub fn events(scenario: &Scenario, result: &RunResult) -> Vec<Event> {
+pub fn events(case: &Case, result: &RunResult) -> Vec<Event> {
     let mut out = Vec::new();
     let end = result.times.last().copied().unwrap_or(0.0);
-    if let Some(setup) = &scenario.run {
+    if let Some(setup) = &case.run {
         let onset = match &setup.gust {
             Some(Gust::OneMinusCosine(_)) => Some((setup.gust_start_time, "1-cos gust")),
             Some(Gust::SharpEdged(_)) => Some((setup.gust_start_time, "sharp-edged gust")),
@@ -192,7 +192,7 @@ pub fn events(scenario: &Scenario, result: &RunResult) -> Vec<Event> {
     for w in result
         .warnings
         .iter()
-        .filter(|w| !w.starts_with(crate::run::UNSTABLE_WARNING))
+        .filter(|w| !matches!(w, RunWarning::Unstable { .. }))
     {
         out.push(Event {
             time: 0,

@@ -24,13 +24,13 @@ use std::path::Path;
 
 use ::mcap::records::{MessageHeader, Metadata};
 use ::mcap::{Attachment, Compression, WriteOptions, Writer};
-use anyhow::Context;
 use serde_json::{Map, Value, json};
 
 use super::channels::{EVENTS, Event, Field, events, nanos, topic_fields};
 use super::wing::{WingFrame, WingFrames};
-use crate::run::RunResult;
-use crate::scenario::Scenario;
+use crate::files::OutputError;
+use crate::pipeline::Case;
+use crate::pipeline::RunResult;
 
 /// The 3-D wing: `foxglove.SceneUpdate` on [`WING`], `foxglove.FrameTransform` on [`TF`].
 pub const WING: &str = "/wing";
@@ -267,13 +267,13 @@ fn foxglove_log_schema() -> Value {
 /// text of model.json, attached as is.
 pub fn write_mcap(
     path: &Path,
-    scenario: &Scenario,
+    case: &Case,
     result: &RunResult,
     wing: Option<&WingFrames>,
     model_json: &str,
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     crate::files::write_atomic_with(path, |file| {
-        let file = write_to(BufWriter::new(file), scenario, result, wing, model_json)?;
+        let file = write_to(BufWriter::new(file), case, result, wing, model_json)?;
         Ok(file.into_inner().map_err(|e| e.into_error())?)
     })
 }
@@ -281,11 +281,11 @@ pub fn write_mcap(
 /// Writes the whole MCAP file to `w`, finishes it and gives `w` back.
 pub fn write_to<W: std::io::Write + std::io::Seek>(
     w: W,
-    scenario: &Scenario,
+    case: &Case,
     result: &RunResult,
     wing: Option<&WingFrames>,
     model_json: &str,
-) -> anyhow::Result<W> {
+) -> Result<W, OutputError> {
     let options = WriteOptions::new()
         .compression(Some(Compression::Zstd))
         .library(format!("doublet {}", env!("CARGO_PKG_VERSION")))
@@ -332,16 +332,16 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
     };
     let mut next_frame = 0;
 
-    let events = events(scenario, result);
+    let events = events(case, result);
     let mut next_event = 0;
     let mut event_seq = 0u32;
-    let mut write_event = |writer: &mut Writer<W>, e: &Event| -> anyhow::Result<()> {
+    let mut write_event = |writer: &mut Writer<W>, e: &Event| -> Result<(), OutputError> {
         let msg = json!({
             "timestamp": {"sec": e.time / 1_000_000_000, "nsec": e.time % 1_000_000_000},
             "level": e.level,
             "message": e.message,
             "name": "doublet",
-            "file": scenario.file.display().to_string(),
+            "file": case.file.display().to_string(),
             "line": 0,
         });
         writer.write_to_known_channel(
@@ -399,7 +399,7 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         write_event(&mut writer, e)?;
     }
 
-    let setup = scenario.run.as_ref();
+    let setup = case.run.as_ref();
     let mut flight = BTreeMap::new();
     let mut settings = BTreeMap::new();
     if let Some(s) = setup {
@@ -414,8 +414,8 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         settings.insert("duration".into(), s.duration.to_string());
         settings.insert("gust_start_time".into(), s.gust_start_time.to_string());
     }
-    flight.insert("mach".into(), scenario.model.mach.to_string());
-    let u = scenario.units;
+    flight.insert("mach".into(), case.model.mach.to_string());
+    let u = case.units;
     flight.insert(
         "units".into(),
         format!(
@@ -427,7 +427,7 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         ),
     );
     flight.insert("unit_system".into(), u.name().into());
-    settings.insert("scenario".into(), scenario.name.clone());
+    settings.insert("scenario".into(), case.name.clone());
     settings.insert("samples".into(), result.times.len().to_string());
     settings.insert(
         "simulated_time".into(),
@@ -451,11 +451,11 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos() as u64)
         .unwrap_or(0);
-    if let Ok(bytes) = std::fs::read(&scenario.file) {
+    if let Ok(bytes) = std::fs::read(&case.file) {
         writer.attach(&Attachment {
             log_time: 0,
             create_time: now,
-            name: scenario
+            name: case
                 .file
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
@@ -473,6 +473,8 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
     })?;
 
     // Drop would swallow the error: finish explicitly and check it.
-    writer.finish().context("cannot finish the MCAP file")?;
+    writer
+        .finish()
+        .map_err(|e| OutputError::encode(format!("cannot finish the MCAP file: {e}")))?;
     Ok(writer.into_inner())
 }

@@ -31,12 +31,12 @@ use ::rerun::{
     EntityPath, EntityPathPart, Mesh3D, RecordingStream, RecordingStreamBuilder, Scalars,
     SeriesLines, TextDocument, TextLog, TimeColumn, ViewCoordinates,
 };
-use anyhow::bail;
 
 use super::channels::{AERO_STATES, events, nanos, topic_fields};
+use crate::files::OutputError;
 use crate::log::wing::WingFrames;
-use crate::run::RunResult;
-use crate::scenario::Scenario;
+use crate::pipeline::Case;
+use crate::pipeline::RunResult;
 
 /// The timeline of every temporal entity.
 pub const TIMELINE: &str = "sim_time";
@@ -73,34 +73,48 @@ pub fn series_name(signal: &str, unit: &str) -> String {
     }
 }
 
+impl From<::rerun::RecordingStreamError> for OutputError {
+    fn from(e: ::rerun::RecordingStreamError) -> Self {
+        OutputError::encode(e)
+    }
+}
+
+impl From<::rerun::SerializationError> for OutputError {
+    fn from(e: ::rerun::SerializationError) -> Self {
+        OutputError::encode(e)
+    }
+}
+
 /// Records a run to `target`: the scalar series of every channel, the events, the run
 /// description and, with `wing`, the wing mesh at the decimated frames.
 pub fn record(
     target: &RerunTarget,
-    scenario: &Scenario,
+    case: &Case,
     result: &RunResult,
     wing: Option<&WingFrames>,
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     let has_wing = wing.is_some_and(|w| !w.frames.is_empty());
     let builder = RecordingStreamBuilder::new("doublet")
-        .recording_name(scenario.name.clone())
+        .recording_name(case.name.clone())
         // The file was asked for: ignore a `RERUN=off` in the environment.
         .enabled(true)
         .with_blueprint(layout(result, has_wing));
     match target {
-        RerunTarget::File(path) => record_file(builder, path, scenario, result, wing),
+        RerunTarget::File(path) => record_file(builder, path, case, result, wing),
         RerunTarget::Spawn => {
             let rec = builder.spawn().map_err(|e| {
-                anyhow::anyhow!(
+                OutputError::encode(format!(
                     "cannot stream to a Rerun viewer: none listens on port {} and none could be \
                      started (it needs the `rerun` viewer on PATH, e.g. from `pip install \
                      rerun-sdk==0.36.3`): {e}",
                     ::rerun::DEFAULT_SERVER_PORT
-                )
+                ))
             })?;
-            send_all(&rec, scenario, result, wing)?;
+            send_all(&rec, case, result, wing)?;
             rec.flush_with_timeout(Duration::from_secs(30))
-                .map_err(|e| anyhow::anyhow!("cannot stream to the Rerun viewer: {e}"))?;
+                .map_err(|e| {
+                    OutputError::encode(format!("cannot stream to the Rerun viewer: {e}"))
+                })?;
             Ok(())
         }
     }
@@ -109,19 +123,19 @@ pub fn record(
 fn record_file(
     builder: RecordingStreamBuilder,
     path: &Path,
-    scenario: &Scenario,
+    case: &Case,
     result: &RunResult,
     wing: Option<&WingFrames>,
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     crate::files::write_atomic_at(path, |tmp| {
         let rec = builder.save(tmp)?;
-        send_all(&rec, scenario, result, wing)?;
+        send_all(&rec, case, result, wing)?;
         rec.flush_blocking()
-            .map_err(|e| anyhow::anyhow!("cannot flush the recording: {e}"))?;
+            .map_err(|e| OutputError::encode(format!("cannot flush the recording: {e}")))?;
         // The last handle: dropping it ends the file writer, which writes the footer.
         drop(rec);
         if std::fs::metadata(tmp)?.len() == 0 {
-            bail!("the recording is empty");
+            return Err(OutputError::encode("the recording is empty"));
         }
         std::fs::File::open(tmp)?.sync_all()?;
         Ok(())
@@ -131,16 +145,16 @@ fn record_file(
 /// Sends the whole run to `rec` (columns and static data only, so no default timeline).
 fn send_all(
     rec: &RecordingStream,
-    scenario: &Scenario,
+    case: &Case,
     result: &RunResult,
     wing: Option<&WingFrames>,
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     let times: Vec<i64> = result.times.iter().map(|t| nanos(*t) as i64).collect();
     let time_column = || TimeColumn::new_duration_nanos(TIMELINE, times.iter().copied());
 
     rec.log_static(
         INFO_ENTITY,
-        &TextDocument::from_markdown(info_text(scenario, result)),
+        &TextDocument::from_markdown(info_text(case, result)),
     )?;
 
     for (topic, fields) in topic_fields(result) {
@@ -159,7 +173,7 @@ fn send_all(
         }
     }
 
-    let events = events(scenario, result);
+    let events = events(case, result);
     if !events.is_empty() {
         let levels = events.iter().map(|e| {
             if e.level >= 3 {
@@ -187,15 +201,15 @@ fn send_all(
     Ok(())
 }
 
-fn send_wing(rec: &RecordingStream, wing: &WingFrames) -> anyhow::Result<()> {
+fn send_wing(rec: &RecordingStream, wing: &WingFrames) -> Result<(), OutputError> {
     let n = wing.rest.len();
     for (i, f) in wing.frames.iter().enumerate() {
         if f.positions.len() != n || f.colours.len() != n {
-            bail!(
+            return Err(OutputError::encode(format!(
                 "wing frame {i} has {} positions and {} colours for {n} vertices",
                 f.positions.len(),
                 f.colours.len()
-            );
+            )));
         }
     }
     rec.log_static(WING_ENTITY, &ViewCoordinates::BRU())?;
@@ -271,12 +285,12 @@ fn layout(result: &RunResult, wing: bool) -> Blueprint {
     .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
 }
 
-fn info_text(scenario: &Scenario, result: &RunResult) -> String {
-    let mut s = format!("# doublet run: {}\n\n", scenario.name);
-    s += &format!("- scenario file: `{}`\n", scenario.file.display());
-    s += &format!("- Mach {}\n", scenario.model.mach);
-    if let Some(r) = &scenario.run {
-        let u = scenario.units;
+fn info_text(case: &Case, result: &RunResult) -> String {
+    let mut s = format!("# doublet run: {}\n\n", case.name);
+    s += &format!("- scenario file: `{}`\n", case.file.display());
+    s += &format!("- Mach {}\n", case.model.mach);
+    if let Some(r) = &case.run {
+        let u = case.units;
         s += &format!(
             "- airspeed {} {}, density {} {}, altitude {} {}, dynamic pressure {} {} ({} units)\n",
             r.flight.airspeed,

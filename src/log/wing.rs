@@ -15,13 +15,11 @@
 //!   red (lift).
 //! - Frames every `round(1 / (wing_frame_rate Δt))` output steps, from t = 0.
 
-use anyhow::Context;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 use crate::aero::Reduction;
-use crate::rfa::pressure::pressure_output;
-use crate::run::{RunResult, model_from_fit};
-use crate::scenario::Scenario;
+use crate::files::OutputError;
+use crate::pipeline::{Case, RunResult};
 
 /// The wing's mesh and its decimated frames.
 #[derive(Debug, Clone)]
@@ -72,39 +70,20 @@ pub fn frame_steps(n_steps: usize, time_step: f64, rate: f64) -> Vec<usize> {
     (0..n_steps).step_by(stride).collect()
 }
 
-/// The wing frames of a run, or `None` when the scenario logs no wing (`[log] wing = false`,
-/// or no pressure fit).
-pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<WingFrames>> {
-    let (Some(plant), Some(setup)) = (&scenario.plant, &scenario.run) else {
+/// The wing frames of a run, or `None` when the case logs no wing (`[log] wing = false`, or
+/// no pressure fit).
+pub fn frames(case: &Case, result: &RunResult) -> Result<Option<WingFrames>, OutputError> {
+    let (Some(plant), Some(setup)) = (&case.plant, &case.run) else {
         return Ok(None);
     };
-    if !setup.log.wing {
-        return Ok(None);
-    }
-    let Some(pressure_fit) = result.fit.with_pressure_rows() else {
-        return Ok(None);
-    };
-    let model = &scenario.model;
-    let mesh = &model.mesh;
-    let b = scenario.semichord;
-    let n_elements = mesh.elements.len();
-
     // Δp = C_p x + D_p u: the pressure rows of the same state space.
-    let with_pressure = model_from_fit(scenario, &pressure_fit)
-        .context("the state space with the element pressures")?;
-    let rows: Vec<usize> = (0..n_elements)
-        .map(|e| {
-            with_pressure
-                .output_index(&pressure_output(e))
-                .with_context(|| format!("no output {}", pressure_output(e)))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let c_p = DMatrix::from_fn(n_elements, with_pressure.c.ncols(), |i, j| {
-        with_pressure.c[(rows[i], j)]
-    });
-    let d_p = DMatrix::from_fn(n_elements, with_pressure.d.ncols(), |i, j| {
-        with_pressure.d[(rows[i], j)]
-    });
+    let Some((c_p, d_p)) = result.pressure_rows.as_ref().filter(|_| setup.log.wing) else {
+        return Ok(None);
+    };
+    let model = &case.model;
+    let mesh = &model.mesh;
+    let b = case.semichord;
+    let n_elements = mesh.elements.len();
 
     // ξ_c = scale x_i for each displacement column c: (c, i, scale); q_s scaled, δ of each
     // surface.
@@ -119,7 +98,7 @@ pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<
         let index = states
             .iter()
             .position(|s| s.name == name)
-            .with_context(|| format!("no state {name}"))?;
+            .ok_or_else(|| OutputError::encode(format!("no state {name}")))?;
         xi.push((n + i, index, 1.0));
     }
 
@@ -157,7 +136,7 @@ pub fn frames(scenario: &Scenario, result: &RunResult) -> anyhow::Result<Option<
         let (Some(x), Some(u)) = (result.states.get(step), result.inputs.get(step)) else {
             break;
         };
-        let dp: DVector<f64> = &c_p * x + &d_p * u;
+        let dp: DVector<f64> = c_p * x + d_p * u;
         let coordinates: Vec<f64> = xi.iter().map(|(_, i, scale)| scale * x[*i]).collect();
         let positions = rest
             .iter()

@@ -1,5 +1,5 @@
-//! What `doublet aero` reports: the frequency sweep (with a progress bar), the JSON contract,
-//! the readable table, and the files written next to it (aero.json and SVG plots).
+//! What `doublet aero` reports: the JSON contract, the readable table, and the files written
+//! next to it (aero.json and SVG plots).
 //!
 //! Coefficients are non-dimensional (see [`crate::aero::loads`]); positions (y, x) in the
 //! output are in the scenario's length unit.
@@ -7,41 +7,14 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use num_complex::Complex64;
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 
 use crate::aero::FrequencyResult;
-use crate::files::write_atomic;
+use crate::files::{OutputError, write_atomic};
+use crate::pipeline::Case;
 use crate::plot::{Figure, Series};
-use crate::scenario::Scenario;
-
-/// Solves every reduced frequency of the scenario in input order, with a progress bar on
-/// stderr (hidden when stderr is not a terminal).
-pub fn sweep(scenario: &Scenario) -> Vec<FrequencyResult> {
-    let ks = &scenario.reduced_frequencies;
-    let bar = ProgressBar::new(ks.len() as u64).with_style(
-        ProgressStyle::with_template(
-            "{msg} [{bar:30}] {pos}/{len} k, {elapsed} elapsed, eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_message(format!(
-        "DPM, {} elements",
-        scenario.model.mesh.elements.len()
-    ));
-    let results = ks
-        .iter()
-        .map(|&k| {
-            let r = scenario.model.solve(k);
-            bar.inc(1);
-            r
-        })
-        .collect();
-    bar.finish_and_clear();
-    results
-}
 
 fn pair(c: Complex64) -> [f64; 2] {
     [c.re, c.im]
@@ -61,9 +34,9 @@ pub struct AeroReport {
 }
 
 impl AeroReport {
-    pub fn new(scenario: &Scenario, results: &[FrequencyResult]) -> AeroReport {
-        let model = &scenario.model;
-        let b = scenario.semichord;
+    pub fn new(case: &Case, results: &[FrequencyResult]) -> AeroReport {
+        let model = &case.model;
+        let b = case.semichord;
         let results = results
             .iter()
             .map(|r| {
@@ -90,7 +63,7 @@ impl AeroReport {
             })
             .collect();
         AeroReport {
-            scenario: scenario.name.clone(),
+            scenario: case.name.clone(),
             mach: model.mach,
             semichord: b,
             reference_area: model.mesh.total_area() * b * b,
@@ -136,12 +109,12 @@ impl AeroReport {
 /// Writes aero.json (the report plus element geometry and pressures) and the plots.
 pub fn write_files(
     dir: &Path,
-    scenario: &Scenario,
+    case: &Case,
     results: &[FrequencyResult],
     report: &AeroReport,
-) -> anyhow::Result<()> {
-    let model = &scenario.model;
-    let b = scenario.semichord;
+) -> Result<(), OutputError> {
+    let model = &case.model;
+    let b = case.semichord;
     let elements: Vec<Value> = model
         .mesh
         .elements
@@ -182,7 +155,7 @@ pub fn write_files(
     for (m, mode) in model.modes.iter().enumerate() {
         spanwise_figure(&mode.name, m, results, b)
             .write(&dir.join(format!("spanwise_{}.svg", mode.name)))?;
-        chordwise_figure(&mode.name, m, scenario, results)
+        chordwise_figure(&mode.name, m, case, results)
             .write(&dir.join(format!("chordwise_{}.svg", mode.name)))?;
         if results.len() > 1 {
             frequency_figure(&mode.name, m, results)
@@ -236,10 +209,10 @@ fn spanwise_figure<'a>(name: &'a str, m: usize, results: &[FrequencyResult], b: 
 fn chordwise_figure<'a>(
     name: &'a str,
     m: usize,
-    scenario: &Scenario,
+    case: &Case,
     results: &[FrequencyResult],
 ) -> Figure<'a> {
-    let mesh = &scenario.model.mesh;
+    let mesh = &case.model.mesh;
     // The primary strip carrying the most lift at the first reduced frequency: the root for
     // a rigid motion, a flap strip for a control mode (the paper's Figs. 11 and 13 cut there).
     let strip_lift = |s: &crate::geometry::Strip| -> f64 {
@@ -259,7 +232,7 @@ fn chordwise_figure<'a>(
                 .total_cmp(&strip_lift(b))
                 .then(b.y.abs().total_cmp(&a.y.abs()))
         });
-    let y = strip.map_or(0.0, |s| s.y * scenario.semichord);
+    let y = strip.map_or(0.0, |s| s.y * case.semichord);
     let series = results
         .iter()
         .enumerate()

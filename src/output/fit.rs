@@ -12,16 +12,14 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::bail;
 use num_complex::Complex64;
 use serde_json::{Map, Value, json};
 
-use crate::aero::gaf;
-use crate::files::write_atomic;
+use crate::files::{OutputError, write_atomic};
+use crate::pipeline::Case;
 use crate::plot::{Figure, Series};
 use crate::rfa::accuracy::ErrorSummary;
 use crate::rfa::{Fit, Weighting, settings::WARN_REL_ERROR};
-use crate::scenario::Scenario;
 
 /// The scaling of Q, stated in the report once (see [`crate::aero::gaf`]).
 pub const SCALING: &str = "Q_ij = sum_e dp_e^(j) A_e h_i(e): dp over q, areas over b^2, h over b; \
@@ -272,7 +270,7 @@ pub fn entry_figure(fit: &Fit, row: usize, column: usize) -> Vec<Series> {
 
 /// Writes fit.json (`report`) and `fit_<row>_<column>.svg` for every entry into `dir` (names
 /// reduced to file-name characters; a name that two entries would share gets a numeric suffix).
-pub fn write_files(dir: &Path, fit: &Fit, report: &Value) -> anyhow::Result<()> {
+pub fn write_files(dir: &Path, fit: &Fit, report: &Value) -> Result<(), OutputError> {
     write_atomic(
         &dir.join("fit.json"),
         serde_json::to_string_pretty(report)?.as_bytes(),
@@ -307,33 +305,16 @@ pub fn write_files(dir: &Path, fit: &Fit, report: &Value) -> anyhow::Result<()> 
 }
 
 /// Header of the report for a scenario.
-pub fn header(scenario: &Scenario) -> Map<String, Value> {
-    let b = scenario.semichord;
+pub fn header(case: &Case) -> Map<String, Value> {
+    let b = case.semichord;
     let mut m = Map::new();
-    m.insert("scenario".into(), json!(scenario.name));
-    m.insert("mach".into(), json!(scenario.model.mach));
+    m.insert("scenario".into(), json!(case.name));
+    m.insert("mach".into(), json!(case.model.mach));
     m.insert("semichord".into(), json!(b));
     m.insert(
         "reference_area".into(),
-        json!(scenario.model.mesh.total_area() * b * b),
+        json!(case.model.mesh.total_area() * b * b),
     );
-    m.insert("elements".into(), json!(scenario.model.mesh.elements.len()));
+    m.insert("elements".into(), json!(case.model.mesh.elements.len()));
     m
-}
-
-/// Mode rows and output rows must have distinct names (entry weights and plots use them).
-pub fn check_row_names(scenario: &Scenario, file: &Path) -> anyhow::Result<()> {
-    let outputs = gaf::output_row_names(&scenario.model);
-    for (i, m) in scenario.model.modes.iter().enumerate() {
-        if outputs.contains(&m.name) {
-            bail!(
-                "{}: `aero.mode[{i}].name`: `{}` is also the name of an output row of `doublet fit` \
-                 ({}); rename the mode",
-                file.display(),
-                m.name,
-                outputs.join(", ")
-            );
-        }
-    }
-    Ok(())
 }

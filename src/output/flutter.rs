@@ -12,10 +12,10 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use crate::files::write_atomic;
+use crate::files::{OutputError, write_atomic};
 use crate::flutter::{FlutterResult, MethodResult};
+use crate::pipeline::Case;
 use crate::plot::{Figure, Series};
-use crate::scenario::Scenario;
 
 fn finite(v: f64) -> Value {
     if v.is_finite() { json!(v) } else { Value::Null }
@@ -40,7 +40,7 @@ fn method_json(m: &MethodResult) -> Value {
 }
 
 /// flutter.json (see the module documentation).
-pub fn to_json(scenario: &Scenario, r: &FlutterResult) -> Value {
+pub fn to_json(case: &Case, r: &FlutterResult) -> Value {
     let f = r.flutter();
     let primary = r.pk.as_ref().or(r.eigen.as_ref());
     let agreement = match (
@@ -57,22 +57,22 @@ pub fn to_json(scenario: &Scenario, r: &FlutterResult) -> Value {
         "flutter_speed": f.map(|c| c.airspeed),
         "flutter_frequency": f.map(|c| c.frequency),
         "flutter_mode": f.map(|c| c.mode.clone()),
-        "flutter_reduced_frequency": f.map(|c| c.frequency * scenario.semichord / c.airspeed),
+        "flutter_reduced_frequency": f.map(|c| c.frequency * case.semichord / c.airspeed),
         "method": r.settings.method.name(),
         "reported_method": if r.pk.is_some() { "pk" } else { "eigen" },
-        "scenario": scenario.name,
-        "units": {"flutter_speed": format!("{} TAS", scenario.units.speed()),
+        "scenario": case.name,
+        "units": {"flutter_speed": format!("{} TAS", case.units.speed()),
                   "flutter_frequency": "rad/s",
                   "damping": "g = 2 Re(p)/Im(p), > 0 unstable", "frequency": "rad/s",
-                  "density": scenario.units.density(), "system": scenario.units.name()},
+                  "density": case.units.density(), "system": case.units.name()},
         "density": r.density,
         "mach": r.mach,
-        "semichord": scenario.semichord,
+        "semichord": case.semichord,
         "in_vacuo_frequencies": r.in_vacuo,
         "modes": primary.map(|m| method_json(m)["modes"].clone()),
         "eigen": r.eigen.as_ref().map(|m| {
             let mut v = method_json(m);
-            v["rfa_k"] = json!(scenario.rfa.k_samples());
+            v["rfa_k"] = json!(case.rfa.k_samples());
             v["lags"] = json!(r.lags);
             v["fit_max_rel_error"] = json!(r.fit_error.map(|e| e.0));
             v["fit_rms_rel_error"] = json!(r.fit_error.map(|e| e.1));
@@ -90,15 +90,15 @@ pub fn to_json(scenario: &Scenario, r: &FlutterResult) -> Value {
 }
 
 /// The readable table.
-pub fn table(scenario: &Scenario, r: &FlutterResult) -> String {
+pub fn table(case: &Case, r: &FlutterResult) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
         "{}: flutter ({}), rho = {} {}, M = {}; in vacuo: {} rad/s",
-        scenario.name,
+        case.name,
         r.settings.method.name(),
         r.density,
-        scenario.units.density(),
+        case.units.density(),
         r.mach,
         r.in_vacuo
             .iter()
@@ -111,7 +111,7 @@ pub fn table(scenario: &Scenario, r: &FlutterResult) -> String {
         let _ = writeln!(
             s,
             "  {:>10}  {:>11}  {:>11}  {:>11}  {:>11}",
-            format!("U ({})", scenario.units.speed()),
+            format!("U ({})", case.units.speed()),
             "g eigen",
             "w eigen",
             "g pk",
@@ -148,7 +148,7 @@ pub fn table(scenario: &Scenario, r: &FlutterResult) -> String {
                         s,
                         "{label}: flutter at {:.3} {}, {:.3} rad/s ({:.3} Hz), mode {}",
                         c.airspeed,
-                        scenario.units.speed(),
+                        case.units.speed(),
                         c.frequency,
                         c.frequency / (2.0 * std::f64::consts::PI),
                         c.mode
@@ -164,7 +164,7 @@ pub fn table(scenario: &Scenario, r: &FlutterResult) -> String {
 }
 
 /// flutter_vg.svg and flutter_vf.svg.
-fn write_plots(dir: &Path, scenario: &Scenario, r: &FlutterResult) -> anyhow::Result<()> {
+fn write_plots(dir: &Path, case: &Case, r: &FlutterResult) -> Result<(), OutputError> {
     for (file, y_label, damping) in [
         ("flutter_vg.svg", "damping g = 2 Re p / Im p", true),
         ("flutter_vf.svg", "frequency (rad/s)", false),
@@ -189,9 +189,9 @@ fn write_plots(dir: &Path, scenario: &Scenario, r: &FlutterResult) -> anyhow::Re
                 });
             }
         }
-        let x_label = format!("airspeed ({} TAS)", scenario.units.speed());
+        let x_label = format!("airspeed ({} TAS)", case.units.speed());
         let figure = Figure {
-            title: format!("{}: {}", scenario.name, if damping { "V-g" } else { "V-f" }),
+            title: format!("{}: {}", case.name, if damping { "V-g" } else { "V-f" }),
             x_label: &x_label,
             y_label,
             series,
@@ -202,17 +202,13 @@ fn write_plots(dir: &Path, scenario: &Scenario, r: &FlutterResult) -> anyhow::Re
 }
 
 /// Writes flutter.json and the plots to `dir`.
-pub fn write_files(
-    dir: &Path,
-    scenario: &Scenario,
-    r: &FlutterResult,
-) -> anyhow::Result<Vec<String>> {
+pub fn write_files(dir: &Path, case: &Case, r: &FlutterResult) -> Result<Vec<String>, OutputError> {
     write_atomic(
         &dir.join("flutter.json"),
-        serde_json::to_string_pretty(&to_json(scenario, r))?.as_bytes(),
+        serde_json::to_string_pretty(&to_json(case, r))?.as_bytes(),
     )?;
     // The plots are a convenience: a failure is a warning, the data file is written.
-    Ok(write_plots(dir, scenario, r)
+    Ok(write_plots(dir, case, r)
         .err()
         .map(|e| format!("flutter plots not written: {e:#}"))
         .into_iter()
@@ -221,10 +217,10 @@ pub fn write_files(
 
 /// The flutter entry of `doublet run`'s summary.json: the JSON above without the per-mode
 /// curves, or `{"error": ..}`.
-pub fn summary_value(scenario: &Scenario, result: &Result<FlutterResult, String>) -> Value {
+pub fn summary_value(case: &Case, result: &Result<FlutterResult, String>) -> Value {
     match result {
         Ok(r) => {
-            let mut v = to_json(scenario, &r);
+            let mut v = to_json(case, r);
             if let Some(o) = v.as_object_mut() {
                 o.shift_remove("modes");
                 for m in ["eigen", "pk"] {

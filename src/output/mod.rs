@@ -1,9 +1,12 @@
 //! What the commands write and print, from results computed elsewhere: the JSON contracts,
 //! the readable tables and the SVG plots of `doublet aero` ([`aero`]), `doublet fit`
-//! ([`fit`]) and `doublet flutter` ([`flutter`]), and the files of a `doublet run` ([`run`]).
-//! Nothing here solves anything.
+//! ([`fit`]) and `doublet flutter` ([`flutter`]), the files of a `doublet run` ([`run`]) and
+//! the summary of a sweep ([`sweep`]). Nothing here solves anything.
 
 pub mod aero;
 pub mod fit;
 pub mod flutter;
 pub mod run;
+pub mod sweep;
+
+pub use crate::files::OutputError;

@@ -1,4 +1,4 @@
-//! The files of a `doublet run` ([`crate::run::RunResult`]), written to `logs/<scenario name>/`
+//! The files of a `doublet run` ([`crate::pipeline::RunResult`]), written to `logs/<scenario name>/`
 //! (or `--out`), each file atomically:
 //! - `model.json`: the continuous model x' = A x + B u, y = C x + D u (`A`, `B`, `C`, `D` as
 //!   nested lists, `states`, `inputs`, `outputs` as name lists, `units` name -> unit), plus the
@@ -23,12 +23,12 @@ use std::path::Path;
 
 use serde_json::{Map, Value, json};
 
-use crate::files::write_atomic;
+use crate::files::{OutputError, write_atomic};
 use crate::output::fit::file_part;
+use crate::pipeline::Case;
+use crate::pipeline::RunResult;
 use crate::plot::{Figure, Series};
 use crate::rfa;
-use crate::run::RunResult;
-use crate::scenario::Scenario;
 use crate::sim::gust::Gust;
 use crate::statespace::{self, StateSpace};
 
@@ -41,19 +41,19 @@ fn matrix_json(m: &nalgebra::DMatrix<f64>) -> Value {
 }
 
 /// model.json (see the module documentation).
-pub fn model_json(scenario: &Scenario, result: &RunResult) -> Value {
-    model_value(scenario, &result.model, &result.fit)
+pub fn model_json(case: &Case, result: &RunResult) -> Value {
+    model_value(case, &result.model, &result.fit)
 }
 
 /// The model.json object of a state space `m` built from `fit` for `scenario`, without a time
 /// simulation (`doublet export` writes it as is, or for a reduced `m`).
-pub fn model_value(scenario: &Scenario, m: &StateSpace, fit: &rfa::Fit) -> Value {
+pub fn model_value(case: &Case, m: &StateSpace, fit: &rfa::Fit) -> Value {
     let names = |s: &[statespace::Signal]| s.iter().map(|s| s.name.clone()).collect::<Vec<_>>();
     let mut units = Map::new();
     for s in m.states.iter().chain(&m.inputs).chain(&m.outputs) {
         units.insert(s.name.clone(), json!(s.unit));
     }
-    let setup = scenario.run.as_ref();
+    let setup = case.run.as_ref();
     json!({
         "A": matrix_json(&m.a),
         "B": matrix_json(&m.b),
@@ -64,10 +64,10 @@ pub fn model_value(scenario: &Scenario, m: &StateSpace, fit: &rfa::Fit) -> Value
         "outputs": names(&m.outputs),
         "units": units,
         "equations": "x' = A x + B u, y = C x + D u (in `unit_system`); timeseries.csv holds u constant over each step",
-        "unit_system": scenario.units.name(),
+        "unit_system": case.units.name(),
         "time_step": setup.map(|s| s.time_step),
-        "semichord": scenario.semichord,
-        "mach": scenario.model.mach,
+        "semichord": case.semichord,
+        "mach": case.model.mach,
         "flight": setup.map(|s| json!({
             "airspeed": s.flight.airspeed,
             "density": s.flight.density,
@@ -101,7 +101,7 @@ fn peaks(times: &[f64], values: impl Iterator<Item = f64>) -> Value {
 }
 
 /// summary.json (see the module documentation).
-pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
+pub fn summary_json(case: &Case, result: &RunResult) -> Value {
     let m = &result.model;
     let mut out_peaks = Map::new();
     for (i, s) in m.outputs.iter().enumerate() {
@@ -115,16 +115,16 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
         p["unit"] = json!(s.unit);
         in_peaks.insert(s.name.clone(), p);
     }
-    let setup = scenario.run.as_ref();
+    let setup = case.run.as_ref();
     json!({
-        "scenario": scenario.name,
-        "file": scenario.file.display().to_string(),
-        "unit_system": scenario.units.name(),
-        "structure": scenario.plant.as_ref().map(|p| p.structure.kind.clone()),
+        "scenario": case.name,
+        "file": case.file.display().to_string(),
+        "unit_system": case.units.name(),
+        "structure": case.plant.as_ref().map(|p| p.structure.kind.clone()),
         "flight": setup.map(|s| json!({
             "airspeed": s.flight.airspeed, "density": s.flight.density,
             "altitude": s.flight.altitude, "dynamic_pressure": s.flight.dynamic_pressure(),
-            "mach": scenario.model.mach,
+            "mach": case.model.mach,
         })),
         "simulation": setup.map(|s| json!({
             "duration": s.duration, "time_step": s.time_step,
@@ -144,7 +144,7 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
             Gust::VonKarman { intensity, scale, seed } => json!({"kind": "von_karman",
                 "intensity": intensity, "scale": scale, "seed": seed}),
         }),
-        "commands": setup.zip(scenario.plant.as_ref()).map(|(s, p)| s.commands.iter()
+        "commands": setup.zip(case.plant.as_ref()).map(|(s, p)| s.commands.iter()
             .map(|(a, c)| json!({"surface": p.actuators[*a].surface, "command": format!("{c:?}")}))
             .collect::<Vec<_>>()),
         "model": {"states": m.states.len(), "inputs": m.inputs.len(), "outputs": m.outputs.len(),
@@ -157,9 +157,9 @@ pub fn summary_json(scenario: &Scenario, result: &RunResult) -> Value {
                 "max_rel_error": result.fit.overall.max_rel, "rms_rel_error": result.fit.overall.rms_rel},
         "peaks": out_peaks,
         "input_peaks": in_peaks,
-        "warnings": result.warnings,
+        "warnings": result.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
         // `[flutter]`: the `doublet flutter` result without the per-mode curves.
-        "flutter": result.flutter.as_ref().map(|f| crate::output::flutter::summary_value(scenario, f)),
+        "flutter": result.flutter.as_ref().map(|f| crate::output::flutter::summary_value(case, f)),
     })
 }
 
@@ -206,7 +206,7 @@ pub fn states_csv(result: &RunResult) -> String {
 pub const PLOT_POINTS: usize = 4000;
 
 /// `response_<output>.svg`: every output against time.
-fn write_plots(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::Result<()> {
+fn write_plots(dir: &Path, case: &Case, result: &RunResult) -> Result<(), OutputError> {
     let stride = result.times.len().div_ceil(PLOT_POINTS).max(1);
     for (i, s) in result.model.outputs.iter().enumerate() {
         let points: Vec<(f64, f64)> = result
@@ -218,7 +218,7 @@ fn write_plots(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::R
             .collect();
         let y_label = format!("{} ({})", s.name, s.unit);
         let figure = Figure {
-            title: format!("{}: {}", scenario.name, s.name),
+            title: format!("{}: {}", case.name, s.name),
             x_label: "time (s)",
             y_label: &y_label,
             series: vec![Series {
@@ -240,10 +240,10 @@ fn write_plots(dir: &Path, scenario: &Scenario, result: &RunResult) -> anyhow::R
 /// response plots to `dir`.
 pub fn write_files(
     dir: &Path,
-    scenario: &Scenario,
+    case: &Case,
     result: &RunResult,
-) -> anyhow::Result<Vec<String>> {
-    write_files_to(dir, scenario, result, false)
+) -> Result<Vec<String>, OutputError> {
+    write_files_to(dir, case, result, false)
 }
 
 /// [`write_files`]; with `spawn` the Rerun recording streams to a viewer (a running one, or
@@ -251,12 +251,12 @@ pub fn write_files(
 /// Returns the warnings of what was not written as asked (the viewer, the plots).
 pub fn write_files_to(
     dir: &Path,
-    scenario: &Scenario,
+    case: &Case,
     result: &RunResult,
     spawn: bool,
-) -> anyhow::Result<Vec<String>> {
+) -> Result<Vec<String>, OutputError> {
     let mut warnings = Vec::new();
-    let model = serde_json::to_string_pretty(&model_json(scenario, result))?;
+    let model = serde_json::to_string_pretty(&model_json(case, result))?;
     write_atomic(&dir.join("model.json"), model.as_bytes())?;
     write_atomic(
         &dir.join("timeseries.csv"),
@@ -265,22 +265,16 @@ pub fn write_files_to(
     write_atomic(&dir.join("states.csv"), states_csv(result).as_bytes())?;
     write_atomic(
         &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary_json(scenario, result))?.as_bytes(),
+        serde_json::to_string_pretty(&summary_json(case, result))?.as_bytes(),
     )?;
-    let wing = crate::log::wing::frames(scenario, result)?;
-    crate::log::mcap::write_mcap(
-        &dir.join("run.mcap"),
-        scenario,
-        result,
-        wing.as_ref(),
-        &model,
-    )?;
+    let wing = crate::log::wing::frames(case, result)?;
+    crate::log::mcap::write_mcap(&dir.join("run.mcap"), case, result, wing.as_ref(), &model)?;
     #[cfg(feature = "rerun")]
     {
         use crate::log::rerun::{RerunTarget, record};
         let file = RerunTarget::File(dir.join("run.rrd"));
         let streamed = spawn
-            && match record(&RerunTarget::Spawn, scenario, result, wing.as_ref()) {
+            && match record(&RerunTarget::Spawn, case, result, wing.as_ref()) {
                 Ok(()) => true,
                 Err(e) => {
                     warnings.push(format!(
@@ -291,16 +285,18 @@ pub fn write_files_to(
                 }
             };
         if !streamed {
-            record(&file, scenario, result, wing.as_ref())?;
+            record(&file, case, result, wing.as_ref())?;
         }
     }
     #[cfg(not(feature = "rerun"))]
     if spawn {
-        anyhow::bail!("--spawn: this doublet was built without the `rerun` cargo feature");
+        return Err(OutputError::encode(
+            "--spawn: this doublet was built without the `rerun` cargo feature",
+        ));
     }
     // The plots are a convenience: a failure (e.g. a diverged, non-finite response) is
     // reported but does not fail the run, whose data files are written.
-    if let Err(e) = write_plots(dir, scenario, result) {
+    if let Err(e) = write_plots(dir, case, result) {
         warnings.push(format!("plots not written: {e:#}"));
     }
     Ok(warnings)

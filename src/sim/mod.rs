@@ -4,6 +4,7 @@
 pub mod command;
 pub mod gust;
 pub mod integrate;
+pub mod simulate;
 pub mod turbulence;
 
 /// The keys of a `kind`-selected input table (`[gust]`, `[[command]]`): `kinds` lists each

@@ -14,9 +14,11 @@ use doublet::export::reduce::{
     self, balanced_truncation, frequency_response, gramians, lyapunov, lyapunov_residual,
     modal_truncation, sigma_max,
 };
-use doublet::export::{Export, Format, Truncation, parse_reduction};
+use doublet::export::{Export, Format, Truncation};
+use doublet::pipeline::Case;
+use doublet::progress::Silent;
 use doublet::rfa::Fit;
-use doublet::scenario::{self, Scenario};
+use doublet::scenario;
 use doublet::statespace::StateSpace;
 use nalgebra::DMatrix;
 use serde_json::Value;
@@ -26,7 +28,7 @@ use crate::common::external::{run_checked, tool_or_skip};
 const SCENARIO: &str = "scenarios/bact_section_gust.toml";
 
 struct Built {
-    scenario: Scenario,
+    scenario: Case,
     model: StateSpace,
     fit: Fit,
 }
@@ -36,7 +38,7 @@ fn built() -> &'static Built {
     static B: OnceLock<Built> = OnceLock::new();
     B.get_or_init(|| {
         let scenario = scenario::load(Path::new(SCENARIO)).unwrap();
-        let (model, fit) = doublet::run::build_model(&scenario, false).unwrap();
+        let (model, fit) = scenario.build_model(&Silent).unwrap();
         Built {
             scenario,
             model,
@@ -304,9 +306,10 @@ fn units_of(json: &Value, names: &[String]) -> Vec<String> {
 #[test]
 fn json_is_the_model_json_of_doublet_run() {
     let b = built();
-    let result =
-        doublet::run::simulate_with_fit(&b.scenario, Some(&b.fit), false, &AtomicBool::new(false))
-            .unwrap();
+    let result = b
+        .scenario
+        .simulate(Some(&b.fit), &Silent, &AtomicBool::new(false))
+        .unwrap();
     let run_json =
         serde_json::to_string_pretty(&doublet::output::run::model_json(&b.scenario, &result))
             .unwrap();
@@ -590,26 +593,51 @@ fn full_order_reductions_reproduce_the_frequency_response() {
 
 #[test]
 fn bad_input_is_an_error_naming_the_option() {
-    let err = Format::parse("csv").unwrap_err();
+    let exe = env!("CARGO_BIN_EXE_doublet");
+    let export = |args: &[&str]| {
+        let out = Command::new(exe)
+            .arg("export")
+            .arg(SCENARIO)
+            .args(args)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        (out.status.code(), stderr)
+    };
+    // Unknown values of --format and --reduce are usage errors (clap: exit 2) listing the
+    // allowed values.
+    let (code, err) = export(&["--format", "csv"]);
+    assert_eq!(code, Some(2), "{err}");
     assert!(
         err.contains("--format") && err.contains("json, npz, mat"),
         "{err}"
     );
-    let err = parse_reduction(Some("pod"), Some(3), None).unwrap_err();
+    let (code, err) = export(&["--format", "npz", "--reduce", "pod", "--order", "3"]);
+    assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("--reduce") && err.contains("balanced") && err.contains("modal"));
-    let err = parse_reduction(Some("balanced"), Some(0), None).unwrap_err();
-    assert!(
-        err.contains("--order") && err.contains("at least 1"),
-        "{err}"
-    );
-    let err = parse_reduction(Some("balanced"), None, None).unwrap_err();
-    assert!(err.contains("--order"), "{err}");
-    let err = parse_reduction(Some("modal"), None, Some(-5.0)).unwrap_err();
-    assert!(err.contains("--band") && err.contains("positive"), "{err}");
-    let err = parse_reduction(Some("modal"), Some(3), None).unwrap_err();
-    assert!(err.contains("--order") && err.contains("--band"), "{err}");
-    let err = parse_reduction(None, None, Some(5.0)).unwrap_err();
-    assert!(err.contains("--band") && err.contains("--reduce"), "{err}");
+    // Options that do not go together: exit 1, naming them.
+    for (args, needles) in [
+        (
+            vec!["--reduce", "balanced", "--order", "0"],
+            vec!["--order", "at least 1"],
+        ),
+        (vec!["--reduce", "balanced"], vec!["--order"]),
+        (
+            vec!["--reduce", "modal", "--band", "-5"],
+            vec!["--band", "positive"],
+        ),
+        (
+            vec!["--reduce", "modal", "--order", "3"],
+            vec!["--order", "--band"],
+        ),
+        (vec!["--band", "5"], vec!["--band", "--reduce"]),
+    ] {
+        let args: Vec<&str> = ["--format", "npz"].into_iter().chain(args).collect();
+        let (code, err) = export(&args);
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        assert!(needles.iter().all(|n| err.contains(n)), "{args:?}: {err}");
+    }
     let b = built();
     let err = Export::from_model(
         &b.scenario,
@@ -641,12 +669,11 @@ fn bad_input_is_an_error_naming_the_option() {
     );
     // A scenario without [structure].
     let s = scenario::load(Path::new("scenarios/paper_fig05_rectangular_pitch.toml")).unwrap();
-    let err = Export::build(&s, None, false).err().unwrap().to_string();
+    let err = Export::build(&s, None, &Silent).err().unwrap().to_string();
     assert!(err.contains("structure"), "{err}");
     // The command line: an error message and exit status 1, never a panic.
     let exe = env!("CARGO_BIN_EXE_doublet");
     for (args, needle) in [
-        (vec![SCENARIO, "--format", "csv"], "--format"),
         (
             vec![
                 SCENARIO, "--format", "npz", "--reduce", "balanced", "--order", "0",

@@ -7,6 +7,8 @@ use std::process::Command;
 
 use doublet::aero::gaf;
 use doublet::flutter::{self, pk::PkModel};
+use doublet::pipeline::Case;
+use doublet::progress::Silent;
 use doublet::scenario;
 use num_complex::Complex64;
 
@@ -57,11 +59,11 @@ time_step = 0.001
 
 const FLUTTER: &str = "[flutter]\nairspeed_range = [20.0, 300.0]\nn_airspeeds = 29\n";
 
-fn parse(text: &str) -> Result<scenario::Scenario, scenario::ScenarioError> {
+fn parse(text: &str) -> Result<Case, scenario::ScenarioError> {
     scenario::parse(text, Path::new("section_flutter.toml"))
 }
 
-fn section() -> scenario::Scenario {
+fn section() -> Case {
     parse(&format!("{SECTION}{FLUTTER}")).unwrap()
 }
 
@@ -163,7 +165,7 @@ fn low_airspeed_tends_to_the_in_vacuo_structure() {
 fn pk_root_solves_the_flutter_determinant() {
     let s = section();
     let plant = s.plant.as_ref().unwrap();
-    let table = gaf::sweep(&s.model, &s.rfa.k_samples(), false);
+    let table = gaf::sweep(&s.model, &s.rfa.k_samples(), &Silent);
     let model = PkModel::new(
         &s.flutter_case().unwrap(),
         &doublet::rfa::Samples::from_gaf(&table),

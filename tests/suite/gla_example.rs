@@ -11,6 +11,7 @@
 //! is the committed `examples/gla/gla_gain.json` and the committed closed-loop scenario gives
 //! the same response.
 
+use doublet::progress::Silent;
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
@@ -199,7 +200,7 @@ fn gla_example_designs_and_alleviates() {
 
     // The committed closed-loop scenario (committed gain) gives the same response.
     let s = doublet::scenario::load(&manifest().join("examples/gla/gla_closed_loop.toml")).unwrap();
-    let r = doublet::run::simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let r = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let i = r.model.output_index("root_bending_moment").unwrap();
     let committed_peak = r.outputs.iter().map(|y| y[i].abs()).fold(0.0, f64::max);
     assert!(

@@ -11,8 +11,9 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use doublet::run;
-use doublet::scenario::{self, Scenario};
+use doublet::pipeline::Case;
+use doublet::progress::Silent;
+use doublet::scenario;
 use doublet::structure::{ModeShape, aero_mode};
 
 use crate::common;
@@ -22,12 +23,12 @@ use crate::common::Edit;
 /// while the GAFs agree (to the DPM's round-off, 1e-12) and stop at the same tolerance.
 const IDENTITY: f64 = 1e-8;
 
-fn parse(text: &str, name: &str) -> Scenario {
+fn parse(text: &str, name: &str) -> Case {
     scenario::parse(text, Path::new(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// Flutter speed and frequency of both methods, and the in-vacuo frequencies.
-fn flutter_points(s: &Scenario) -> (Vec<(f64, f64)>, Vec<f64>) {
+fn flutter_points(s: &Case) -> (Vec<(f64, f64)>, Vec<f64>) {
     let r = common::flutter(&s, None).unwrap();
     let points = [&r.eigen, &r.pk]
         .into_iter()
@@ -43,7 +44,7 @@ fn flutter_points(s: &Scenario) -> (Vec<(f64, f64)>, Vec<f64>) {
     (points, r.in_vacuo)
 }
 
-fn assert_same_flutter(mirrored: &Scenario, explicit: &Scenario) {
+fn assert_same_flutter(mirrored: &Case, explicit: &Case) {
     let (fm, wm) = flutter_points(mirrored);
     let (fe, we) = flutter_points(explicit);
     for (a, b) in wm.iter().zip(&we) {
@@ -61,8 +62,8 @@ fn assert_same_flutter(mirrored: &Scenario, explicit: &Scenario) {
 }
 
 /// Peak of every named output over a gust run.
-fn peaks(s: &Scenario, names: &[&str]) -> Vec<f64> {
-    let r = run::simulate(s, false, &AtomicBool::new(false)).unwrap();
+fn peaks(s: &Case, names: &[&str]) -> Vec<f64> {
+    let r = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     names
         .iter()
         .map(|n| {
@@ -72,7 +73,7 @@ fn peaks(s: &Scenario, names: &[&str]) -> Vec<f64> {
         .collect()
 }
 
-fn assert_same_half_wing_loads(mirrored: &Scenario, explicit: &Scenario) {
+fn assert_same_half_wing_loads(mirrored: &Case, explicit: &Case) {
     let names = ["root_bending_moment", "root_shear"];
     let (pm, pe) = (peaks(mirrored, &names), peaks(explicit, &names));
     for ((n, a), b) in names.iter().zip(&pm).zip(&pe) {

@@ -8,7 +8,7 @@ use std::sync::atomic::AtomicBool;
 use doublet::log::channels::{AERO_STATES, CONTROL, EVENTS, GUST, LOADS, STRUCTURE, field_name};
 use doublet::log::mcap::{TF, WING};
 use doublet::output::run::write_files;
-use doublet::run::simulate;
+use doublet::progress::Silent;
 use doublet::scenario;
 
 use crate::common;
@@ -38,7 +38,7 @@ fn expected_topic(column: &str) -> &'static str {
 #[test]
 fn run_mcap_matches_timeseries() {
     let s = scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let dir = common::temp_dir("mcap", "bact");
     write_files(&dir, &s, &result).unwrap();
     let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
@@ -253,7 +253,7 @@ fn run_mcap_matches_timeseries() {
 #[test]
 fn interrupted_run_leaves_finished_mcap() {
     let s = scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(true)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(true)).unwrap();
     assert!(result.interrupted);
     let dir = common::temp_dir("mcap", "interrupted");
     write_files(&dir, &s, &result).unwrap();
@@ -291,7 +291,7 @@ fn unstable_flight_logs_a_flutter_warning() {
         .edit("airspeed = 98.6 ", "airspeed = 260.0")
         .edit("duration = 1.5 ", "duration = 0.2");
     let s = scenario::parse(&text, std::path::Path::new("scenarios/fast.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     assert!(
         result.max_real_eigenvalue > 0.0,
         "260 m/s is beyond this section's flutter speed"
@@ -309,12 +309,10 @@ fn unstable_flight_logs_a_flutter_warning() {
     }));
     let stable = doublet::log::channels::events(
         &scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap(),
-        &simulate(
-            &scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap(),
-            false,
-            &AtomicBool::new(false),
-        )
-        .unwrap(),
+        &scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml"))
+            .unwrap()
+            .simulate(None, &Silent, &AtomicBool::new(false))
+            .unwrap(),
     );
     assert!(
         !stable

@@ -2,11 +2,12 @@
 
 use std::path::Path;
 
-use doublet::scenario::{Scenario, parse};
+use doublet::pipeline::Case;
+use doublet::scenario::parse;
 use num_complex::Complex64;
 
 /// The contract's AR 2 rectangular wing (chord 2 = 2b, semispan 2), pitching about mid-chord.
-fn rectangular_ar2(nchord: usize, nspan: usize, mach: f64, ks: &str) -> Scenario {
+fn rectangular_ar2(nchord: usize, nspan: usize, mach: f64, ks: &str) -> Case {
     let text = format!(
         r#"
 [reference]
@@ -34,7 +35,7 @@ axis_x = 1.0
     parse(&text, Path::new("rectangular_ar2.toml")).expect("valid scenario")
 }
 
-fn pitch_cl(s: &Scenario, k: f64) -> Complex64 {
+fn pitch_cl(s: &Case, k: f64) -> Complex64 {
     s.model.solve(k).loads[0].cl
 }
 

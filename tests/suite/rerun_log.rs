@@ -13,16 +13,18 @@ use std::sync::atomic::AtomicBool;
 use doublet::log::rerun::{RerunTarget, record};
 use doublet::log::wing::{self, WingFrames};
 use doublet::output::run::write_files;
-use doublet::run::{RunResult, simulate};
-use doublet::scenario::{self, Scenario};
+use doublet::pipeline::Case;
+use doublet::pipeline::RunResult;
+use doublet::progress::Silent;
+use doublet::scenario;
 
 use crate::common;
 use crate::common::external::{run_checked, tool_or_skip};
 
 /// The bundled scenario's run and its wing frames (it logs the wing by default).
-fn bundled() -> (Scenario, RunResult, WingFrames) {
+fn bundled() -> (Case, RunResult, WingFrames) {
     let s = scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let frames = wing::frames(&s, &result)
         .unwrap()
         .expect("the bundled scenario logs the wing");

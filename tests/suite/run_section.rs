@@ -11,7 +11,8 @@ use num_complex::Complex64;
 
 use doublet::aero::gaf::GafLayout;
 use doublet::output::run::write_files;
-use doublet::run::{build_model, inputs_at, simulate};
+use doublet::pipeline::inputs_at;
+use doublet::progress::Silent;
 use doublet::scenario::{ScenarioError, parse};
 use doublet::sim::integrate::{rk4_step, zero_order_hold};
 
@@ -236,7 +237,7 @@ fn dryden_turbulence_is_consistent() {
     assert!(text.contains("dryden"));
     check_consistency("dryden", &text, 1201, &[]);
     let s = parse(&text, Path::new("case.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let m = &result.model;
     assert_eq!(m.inputs[0].name, "turbulence.noise");
     assert!(m.states.iter().any(|x| x.name == "turbulence.2"));
@@ -260,7 +261,7 @@ fn pitch_rate_feedback_damps_and_stays_consistent() {
     std::fs::write(dir.join("gains.json"), gains).unwrap();
     let file = dir.join("case.toml");
     let s = parse(&text, &file).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let closed = result.closed_loop_max_real_eigenvalue.unwrap();
     eprintln!(
         "pitch-rate feedback: largest eigenvalue real part {} open, {closed} closed",
@@ -274,7 +275,8 @@ fn pitch_rate_feedback_damps_and_stays_consistent() {
     )
     .unwrap();
     let s = parse(&text, &file).unwrap();
-    let e = simulate(&s, false, &AtomicBool::new(false))
+    let e = s
+        .simulate(None, &Silent, &AtomicBool::new(false))
         .err()
         .unwrap()
         .to_string();
@@ -287,7 +289,7 @@ fn pitch_rate_feedback_damps_and_stays_consistent() {
 #[test]
 fn a_stopped_run_still_writes_complete_files() {
     let s = parse(&with_damping(scenario(GUST), 0.02), Path::new("case.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(true)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(true)).unwrap();
     assert!(result.interrupted);
     assert_eq!(result.times.len(), 1);
     let dir = common::temp_dir("run", "stopped");
@@ -308,7 +310,7 @@ fn zero_order_hold_is_the_limit_of_rk4() {
     let text = with_damping(scenario(GUST), 0.02);
     let s = parse(&text, Path::new("case.toml")).unwrap();
     let (plant, setup) = s.run_setup("run").unwrap();
-    let (model, _) = build_model(&s, false).unwrap();
+    let (model, _) = s.build_model(&Silent).unwrap();
     let dt = setup.time_step;
     let zoh = zero_order_hold(&model.a, &model.b, dt);
     let steps = 400;
@@ -348,7 +350,7 @@ fn a_control_step_settles_on_the_static_solution() {
         0.6,
     );
     let s = parse(&text, Path::new("case.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let last = result.outputs.last().unwrap();
     let out = |n: &str| last[result.model.output_index(n).unwrap()];
 
@@ -517,7 +519,7 @@ fn the_cli_rejects_a_bad_scenario() {
 fn the_state_space_matches_the_fitted_frequency_response() {
     let s = parse(&with_damping(scenario(GUST), 0.02), Path::new("case.toml")).unwrap();
     let (plant, setup) = s.run_setup("run").unwrap();
-    let (model, fit) = build_model(&s, false).unwrap();
+    let (model, fit) = s.build_model(&Silent).unwrap();
     let (b, u): (f64, f64) = (0.2032, setup.flight.airspeed);
     let qb3 = setup.flight.dynamic_pressure() * b.powi(3);
     let st = &plant.structure;

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use doublet::run::build_model;
+use doublet::progress::Silent;
 use doublet::scenario::parse;
 use doublet::statespace::StateSpace;
 
@@ -42,7 +42,7 @@ fn beam_tip_twist_and_deflections_follow_the_mode_shapes() {
         .edit("nspan = 40", "nspan = 10")
         .edit("n_lags = 6", "n_lags = 2");
     let s = parse(&text, Path::new("scenarios/goland_flutter.toml")).unwrap();
-    let (ss, _) = build_model(&s, false).unwrap();
+    let (ss, _) = s.build_model(&Silent).unwrap();
     let chord = 1.8288;
     let (le, te, twist) = (
         row(&ss, "tip_le.deflection"),
@@ -80,7 +80,7 @@ fn section_cg_deflection_is_plunge_minus_pitch_arm() {
         .unwrap()
         .edit("cg_x = 0.2032", "cg_x = 0.2232");
     let s = parse(&text, Path::new("scenarios/bact_section_gust.toml")).unwrap();
-    let (ss, _) = build_model(&s, false).unwrap();
+    let (ss, _) = s.build_model(&Silent).unwrap();
     let (cg, plunge, pitch) = (
         row(&ss, "cg.deflection"),
         row(&ss, "plunge"),

@@ -223,17 +223,14 @@ fn airspeed_and_command_frequency_sweeps_set_the_value() {
     .unwrap()
     .unwrap();
     assert_eq!(s.cases.len(), 2);
-    assert_eq!(
-        s.cases[0].scenario.run.as_ref().unwrap().flight.airspeed,
-        80.0
-    );
+    assert_eq!(s.cases[0].case.run.as_ref().unwrap().flight.airspeed, 80.0);
     assert_eq!(s.cases[1].name, "flight.airspeed=98.6");
     let text = section(
         "[[command]]\nsurface = \"flap\"\nkind = \"sine\"\namplitude = 0.01\nfrequency_hz = 1.0\n\
          [sweep]\nparameter = \"command.frequency_hz\"\nvalues = [2, 7.5]\n",
     );
     let s = sweep::parse(&text, file).unwrap().unwrap();
-    let c = &s.cases[1].scenario.run.as_ref().unwrap().commands[0].1;
+    let c = &s.cases[1].case.run.as_ref().unwrap().commands[0].1;
     assert!(format!("{c:?}").contains("7.5"), "{c:?}");
     assert_eq!(s.cases[1].name, "command.frequency_hz=7.5");
 }
@@ -307,7 +304,7 @@ fn bad_sweeps_are_clear_errors() {
 fn shards_and_case_names() {
     assert_eq!(
         parse_shard("1/2").unwrap(),
-        sweep::Shard { index: 1, count: 2 }
+        doublet::pipeline::sweep::Shard { index: 1, count: 2 }
     );
     assert!(parse_shard("2/2").unwrap_err().contains("0 <= i < n"));
     assert!(parse_shard("0/0").unwrap_err().contains(">= 1"));

@@ -19,7 +19,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use doublet::aero::gaf::{self, GafLayout};
-use doublet::run::simulate;
+use doublet::progress::Silent;
 use doublet::scenario::parse;
 use doublet::sim::gust::Gust;
 
@@ -182,7 +182,7 @@ fn gust_response_of_the_state_space_matches_the_inverse_fft_of_the_dpm_solution(
 
     // ---- time route --------------------------------------------------------------------
     let clock = Instant::now();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let time_sim = clock.elapsed();
     let out = |name: &str| -> Vec<f64> {
         let i = result.model.output_index(name).unwrap();
@@ -262,7 +262,7 @@ fn gust_response_of_the_state_space_matches_the_inverse_fft_of_the_dpm_solution(
     };
     let clock = Instant::now();
     let ks: Vec<f64> = omegas.iter().map(|w| w * b / u).collect();
-    let table = gaf::sweep(&s.model, &ks, false);
+    let table = gaf::sweep(&s.model, &ks, &Silent);
     let q_dpm: Vec<Vec<Vec<Complex64>>> = table.samples.iter().map(|x| x.q.clone()).collect();
     let time_dpm = clock.elapsed();
     assert!(table.samples.iter().zip(&ks).all(|(x, k)| x.k == *k));

@@ -7,8 +7,10 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use doublet::run;
-use doublet::scenario::{self, Scenario};
+use doublet::pipeline::Case;
+use doublet::pipeline::RunResult;
+use doublet::progress::Silent;
+use doublet::scenario;
 
 use crate::common;
 
@@ -88,7 +90,7 @@ n_airspeeds = 15
     )
 }
 
-fn parse(text: &str) -> Scenario {
+fn parse(text: &str) -> Case {
     scenario::parse(text, Path::new("goland_units.toml")).unwrap()
 }
 
@@ -120,10 +122,10 @@ fn goland_in_inches_is_goland_in_metres() {
     // A CS-25 gust: forces in lbf, moments in lbf in, accelerations in in/s², g the same.
     let stop = AtomicBool::new(false);
     let (rs, ri) = (
-        run::simulate(&si, false, &stop).unwrap(),
-        run::simulate(&inch, false, &stop).unwrap(),
+        si.simulate(None, &Silent, &stop).unwrap(),
+        inch.simulate(None, &Silent, &stop).unwrap(),
     );
-    let peak = |r: &run::RunResult, name: &str| {
+    let peak = |r: &RunResult, name: &str| {
         let i = r.model.outputs.iter().position(|o| o.name == name).unwrap();
         (r.largest(i).0, r.model.outputs[i].unit.clone())
     };

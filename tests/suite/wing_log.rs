@@ -6,12 +6,13 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use doublet::log::wing::{frame_steps, frames, pressure_colour};
-use doublet::run::simulate;
-use doublet::scenario::{self, Scenario};
+use doublet::pipeline::Case;
+use doublet::progress::Silent;
+use doublet::scenario;
 
 use crate::common::Edit;
 
-fn bundled() -> Scenario {
+fn bundled() -> Case {
     scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap()
 }
 
@@ -21,7 +22,7 @@ fn bundled() -> Scenario {
 #[test]
 fn element_pressures_integrate_to_the_lift_output() {
     let s = bundled();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let wing = frames(&s, &result)
         .unwrap()
         .expect("the bundled scenario logs the wing");
@@ -110,7 +111,7 @@ fn held_flap_settles_on_the_steady_dpm_pressures() {
         );
     assert!(text.contains("[[command]]"), "the scenario edit applied");
     let s = scenario::parse(&text, Path::new("scenarios/flap_hold.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let wing = frames(&s, &result).unwrap().unwrap();
     let last = wing.frames.last().unwrap();
     let setup = s.run.as_ref().unwrap();
@@ -162,7 +163,7 @@ fn held_flap_settles_on_the_steady_dpm_pressures() {
 #[test]
 fn drawn_deflection_follows_the_structural_states() {
     let s = bundled();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let wing = frames(&s, &result).unwrap().unwrap();
     let states = &result.model.states;
     let index = |name: &str| states.iter().position(|x| x.name == name).unwrap();
@@ -204,7 +205,7 @@ fn frames_are_decimated_at_the_set_rate() {
     let text = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap()
         + "\n[log]\nwing_frame_rate = 10.0\n";
     let s = scenario::parse(&text, Path::new("scenarios/rate.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let wing = frames(&s, &result).unwrap().unwrap();
     // 1.5 s at 10 frames/s: every 200 steps from 0 -> 16 frames.
     assert_eq!(wing.frames.len(), 16);
@@ -212,7 +213,7 @@ fn frames_are_decimated_at_the_set_rate() {
     let off = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap()
         + "\n[log]\nwing = false\n";
     let s = scenario::parse(&off, Path::new("scenarios/off.toml")).unwrap();
-    let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
+    let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     assert!(frames(&s, &result).unwrap().is_none());
     assert!(
         result.fit.pressure.is_none(),

@@ -6,6 +6,7 @@ pub mod files;
 
 pub use files::{read_csv, read_json, temp_dir};
 
+use doublet::progress::Silent;
 use std::f64::consts::PI;
 
 use num_complex::Complex64;
@@ -84,7 +85,7 @@ impl Edit for str {
 /// `doublet flutter` on a scenario: its [`doublet::flutter::FlutterCase`] over `settings`, or
 /// its `[flutter]` table.
 pub fn flutter(
-    s: &doublet::scenario::Scenario,
+    s: &doublet::pipeline::Case,
     settings: Option<&doublet::flutter::FlutterSettings>,
 ) -> anyhow::Result<doublet::flutter::FlutterResult> {
     let settings = match settings {
@@ -92,5 +93,5 @@ pub fn flutter(
         None => s.flutter_settings()?,
     };
     let case = s.flutter_case()?;
-    doublet::flutter::analyse(&case, settings, false)
+    Ok(doublet::flutter::analyse(&case, settings, &Silent)?)
 }

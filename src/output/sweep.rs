@@ -1,0 +1,283 @@
+//! The summary of a sweep ([`crate::pipeline::sweep`]): `sweep_summary.json` / `.csv` (one
+//! row per case with the peak |value| of every output, the critical case of every output and
+//! overall), the printed lines, and `doublet sweep-summary DIR`, which merges the summaries of
+//! the shards of one sweep.
+
+use std::collections::HashSet;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use serde_json::{Value, json};
+
+use crate::files::{OutputError, write_atomic};
+use crate::pipeline::sweep::{CaseRow, Shard};
+
+/// The output whose largest peak |value| names the overall critical case (`lift` without it).
+pub const CRITICAL_OUTPUT: &str = "root_bending_moment";
+
+/// The critical case of one output: the row with the largest peak |value| (the first such).
+fn critical(rows: &[CaseRow], output: &str) -> Option<(usize, f64)> {
+    let mut best: Option<(usize, f64)> = None;
+    for (r, row) in rows.iter().enumerate() {
+        if let Some(p) = row.peaks.iter().find(|p| p.output == output)
+            && best.is_none_or(|(_, v)| p.max_abs > v)
+        {
+            best = Some((r, p.max_abs));
+        }
+    }
+    best
+}
+
+fn outputs_of(rows: &[CaseRow]) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    for row in rows {
+        for p in &row.peaks {
+            if !out.iter().any(|(o, _)| *o == p.output) {
+                out.push((p.output.clone(), p.unit.clone()));
+            }
+        }
+    }
+    out
+}
+
+/// The overall critical output: [`CRITICAL_OUTPUT`], else `lift`, else the first output.
+fn overall_output(outputs: &[(String, String)]) -> Option<String> {
+    [CRITICAL_OUTPUT, "lift"]
+        .iter()
+        .find(|o| outputs.iter().any(|(n, _)| n == *o))
+        .map(|o| o.to_string())
+        .or_else(|| outputs.first().map(|(n, _)| n.clone()))
+}
+
+/// sweep_summary.json: the cases (sorted by index), the critical case per output and overall.
+pub fn summary_json(
+    scenario: &str,
+    file: &str,
+    parameter: &str,
+    cases_total: usize,
+    shard: Option<Shard>,
+    rows: &[CaseRow],
+) -> Value {
+    let mut rows = rows.to_vec();
+    rows.sort_by_key(|r| r.index);
+    let outputs = outputs_of(&rows);
+    let mut crit = serde_json::Map::new();
+    for (o, unit) in &outputs {
+        if let Some((r, v)) = critical(&rows, o) {
+            crit.insert(
+                o.clone(),
+                json!({"case": rows[r].name, "index": rows[r].index, "value": rows[r].value,
+                       "max_abs": v, "unit": unit}),
+            );
+        }
+    }
+    let overall = overall_output(&outputs).and_then(|o| {
+        critical(&rows, &o).map(|(r, v)| {
+            json!({"output": o, "case": rows[r].name, "index": rows[r].index,
+                   "value": rows[r].value, "max_abs": v})
+        })
+    });
+    json!({
+        "scenario": scenario,
+        "file": file,
+        "parameter": parameter,
+        "cases_total": cases_total,
+        "cases_run": rows.len(),
+        "shard": shard.map(|s| json!({"index": s.index, "count": s.count})),
+        "critical_rule": format!("per output: the case of largest peak |value|; overall: the \
+            largest |{CRITICAL_OUTPUT}| (lift without it)"),
+        "outputs": outputs.iter().map(|(o, _)| o.clone()).collect::<Vec<_>>(),
+        "units": outputs.iter().map(|(o, u)| (o.clone(), json!(u))).collect::<serde_json::Map<_, _>>(),
+        "critical": crit,
+        "critical_overall": overall,
+        "cases": rows,
+    })
+}
+
+/// sweep_summary.csv: `index,case,<parameter>,<output max |value|>...,critical_for`, where
+/// `critical_for` lists (`;`-separated) the outputs whose critical case the row is, with
+/// `overall` first when it is the overall critical case.
+pub fn summary_csv(summary: &Value, rows: &[CaseRow]) -> String {
+    let mut rows = rows.to_vec();
+    rows.sort_by_key(|r| r.index);
+    let outputs = outputs_of(&rows);
+    let parameter = summary["parameter"].as_str().unwrap_or("value");
+    let mut s = format!("index,case,{parameter}");
+    for (o, _) in &outputs {
+        let _ = write!(s, ",{o}");
+    }
+    s.push_str(",critical_for\n");
+    for row in &rows {
+        let _ = write!(s, "{},{},{}", row.index, row.name, row.value);
+        for (o, _) in &outputs {
+            match row.peaks.iter().find(|p| p.output == *o) {
+                Some(p) => {
+                    let _ = write!(s, ",{:e}", p.max_abs);
+                }
+                None => s.push(','),
+            }
+        }
+        let mut tags = Vec::new();
+        if summary["critical_overall"]["index"].as_u64() == Some(row.index as u64) {
+            tags.push("overall".to_string());
+        }
+        for (o, _) in &outputs {
+            if summary["critical"][o]["index"].as_u64() == Some(row.index as u64) {
+                tags.push(o.clone());
+            }
+        }
+        let _ = writeln!(s, ",{}", tags.join(";"));
+    }
+    s
+}
+
+/// Writes `<stem>.json` and `<stem>.csv` of a (shard) summary into `dir`.
+pub fn write_summary(
+    dir: &Path,
+    stem: &str,
+    summary: &Value,
+    rows: &[CaseRow],
+) -> Result<(), OutputError> {
+    write_atomic(
+        &dir.join(format!("{stem}.json")),
+        serde_json::to_string_pretty(summary)?.as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join(format!("{stem}.csv")),
+        summary_csv(summary, rows).as_bytes(),
+    )
+}
+
+/// The critical cases of the headline outputs (lift, root bending, hinge moments, load factor).
+pub fn summary_text(summary: &Value) -> String {
+    let mut text = String::new();
+    if let Some(crit) = summary["critical"].as_object() {
+        for (o, c) in crit {
+            if o == "lift"
+                || o == CRITICAL_OUTPUT
+                || o.starts_with("hinge_moment")
+                || o.ends_with("load_factor")
+            {
+                let _ = writeln!(
+                    text,
+                    "  critical {o}: {} (peak |value| {:.6e} {})",
+                    c["case"].as_str().unwrap_or(""),
+                    c["max_abs"].as_f64().unwrap_or(f64::NAN),
+                    c["unit"].as_str().unwrap_or("")
+                );
+            }
+        }
+    }
+    if let Some(c) = summary["critical_overall"].as_object() {
+        let _ = writeln!(
+            text,
+            "  critical overall ({}): {}",
+            c["output"].as_str().unwrap_or(""),
+            c["case"].as_str().unwrap_or("")
+        );
+    }
+    text
+}
+
+/// `doublet sweep-summary DIR`: merges the `sweep_summary.shard-i-of-n.json` files in DIR
+/// (all of one sweep and one n) into `sweep_summary.json` / `.csv`. Missing shards or cases
+/// are an error naming them; nothing is written then.
+pub fn merge(dir: &Path) -> Result<Value, OutputError> {
+    let mut parts = Vec::new();
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| merge_error(format!("cannot read folder {}: {e}", dir.display())))?;
+    for e in entries {
+        let name = e
+            .map_err(|e| merge_error(format!("cannot read folder {}: {e}", dir.display())))?
+            .file_name()
+            .to_string_lossy()
+            .into_owned();
+        if name.starts_with("sweep_summary.shard-") && name.ends_with(".json") {
+            parts.push(name);
+        }
+    }
+    parts.sort();
+    if parts.is_empty() {
+        return Err(merge_error(format!(
+            "{}: no sweep_summary.shard-i-of-n.json files (written by `doublet run --shard i/n`)",
+            dir.display()
+        )));
+    }
+    let mut rows: Vec<CaseRow> = Vec::new();
+    let mut head: Option<(String, String, String, usize, usize)> = None;
+    let mut shards = HashSet::new();
+    for p in &parts {
+        let path = dir.join(p);
+        let v: Value = serde_json::from_str(
+            &std::fs::read_to_string(&path)
+                .map_err(|e| merge_error(format!("cannot read {}: {e}", path.display())))?,
+        )
+        .map_err(|e| merge_error(format!("{}: not JSON: {e}", path.display())))?;
+        let this = (
+            v["scenario"].as_str().unwrap_or("").to_string(),
+            v["file"].as_str().unwrap_or("").to_string(),
+            v["parameter"].as_str().unwrap_or("").to_string(),
+            v["cases_total"].as_u64().unwrap_or(0) as usize,
+            v["shard"]["count"].as_u64().unwrap_or(0) as usize,
+        );
+        match &head {
+            None => head = Some(this.clone()),
+            Some(h) if *h != this => {
+                return Err(merge_error(format!(
+                    "{}: another sweep or shard count (scenario {}, parameter {}, {} cases, n = {}) \
+                 than {} (scenario {}, parameter {}, {} cases, n = {})",
+                    path.display(),
+                    this.0,
+                    this.2,
+                    this.3,
+                    this.4,
+                    parts[0],
+                    h.0,
+                    h.2,
+                    h.3,
+                    h.4
+                )));
+            }
+            _ => {}
+        }
+        shards.insert(v["shard"]["index"].as_u64().unwrap_or(0) as usize);
+        let cases: Vec<CaseRow> = serde_json::from_value(v["cases"].clone())
+            .map_err(|e| merge_error(format!("{}: `cases`: {e}", path.display())))?;
+        rows.extend(cases);
+    }
+    let (scenario, file, parameter, total, count) = head.expect("at least one part");
+    let missing_shards: Vec<String> = (0..count)
+        .filter(|i| !shards.contains(i))
+        .map(|i| format!("{i}/{count}"))
+        .collect();
+    let mut seen = HashSet::new();
+    for r in &rows {
+        if !seen.insert(r.index) {
+            return Err(merge_error(format!(
+                "{}: case {} ({}) appears in two shards",
+                dir.display(),
+                r.index,
+                r.name
+            )));
+        }
+    }
+    let missing: Vec<String> = (0..total)
+        .filter(|i| !seen.contains(i))
+        .map(|i| i.to_string())
+        .collect();
+    if !missing_shards.is_empty() || !missing.is_empty() {
+        return Err(merge_error(format!(
+            "{}: incomplete sweep: missing shards [{}], missing case indices [{}]",
+            dir.display(),
+            missing_shards.join(", "),
+            missing.join(", ")
+        )));
+    }
+    let summary = summary_json(&scenario, &file, &parameter, total, None, &rows);
+    write_summary(dir, "sweep_summary", &summary, &rows)?;
+    Ok(summary)
+}
+
+fn merge_error(message: String) -> OutputError {
+    OutputError::Merge(message)
+}

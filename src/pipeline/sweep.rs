@@ -1,0 +1,236 @@
+//! A sweep of cases ([`crate::sweep`] reads the `[sweep]` table): the cases that share a Mach
+//! number share one GAF sweep and Roger fit (the fit is in reduced frequency; airspeed,
+//! density, gust and commands enter only the state space and its inputs). The fits are made
+//! one after the other (the DPM assembly is itself parallel and each holds its AIC matrix);
+//! the time simulations, which need little memory, run in parallel (rayon), each handed to
+//! the caller's `write_case` as soon as it ends, so memory holds a few runs, not all.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::{Case, PipelineError, RunResult};
+use crate::progress::{Progress, Silent};
+use crate::rfa;
+
+/// One case of a sweep: the scenario with the parameter set.
+#[derive(Debug, Clone)]
+pub struct SweepCase {
+    /// 0-based position in `values`.
+    pub index: usize,
+    /// The folder name, `<parameter>=<value>` (sanitized).
+    pub name: String,
+    pub value: f64,
+    pub case: Case,
+}
+
+/// A validated sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The scenario name (the sweep's folder under logs/).
+    pub name: String,
+    pub file: PathBuf,
+    pub parameter: String,
+    pub cases: Vec<SweepCase>,
+}
+
+/// `--shard i/n`: run the cases with index ≡ i (mod n).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub fn selects(&self, case: usize) -> bool {
+        case % self.count == self.index
+    }
+
+    /// `shard-i-of-n`, the part of the shard's file names.
+    pub fn suffix(&self) -> String {
+        format!("shard-{}-of-{}", self.index, self.count)
+    }
+}
+
+/// The peak |value| of one output in one case.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct OutputPeak {
+    pub output: String,
+    pub unit: String,
+    pub max_abs: f64,
+    pub time_of_max_abs: f64,
+}
+
+/// One row of the sweep summary.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CaseRow {
+    pub index: usize,
+    pub name: String,
+    pub value: f64,
+    /// The case folder, relative to the sweep folder.
+    pub folder: String,
+    pub max_real_eigenvalue: f64,
+    pub interrupted: bool,
+    pub peaks: Vec<OutputPeak>,
+}
+
+impl CaseRow {
+    /// The row of a case's run: the peak |value| of every output and its time.
+    pub fn of(case: &SweepCase, result: &RunResult) -> CaseRow {
+        let peaks = result
+            .model
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let (v, t) = result
+                    .times
+                    .iter()
+                    .zip(&result.outputs)
+                    .map(|(t, y)| (y[i].abs(), *t))
+                    .fold((0.0f64, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+                OutputPeak {
+                    output: s.name.clone(),
+                    unit: s.unit.clone(),
+                    max_abs: v,
+                    time_of_max_abs: t,
+                }
+            })
+            .collect();
+        CaseRow {
+            index: case.index,
+            name: case.name.clone(),
+            value: case.value,
+            folder: case.name.clone(),
+            max_real_eigenvalue: result.max_real_eigenvalue,
+            interrupted: result.interrupted,
+            peaks,
+        }
+    }
+}
+
+/// What a sweep (or one shard of it) produced.
+#[derive(Debug, Clone)]
+pub struct SweepRun {
+    /// The rows of the cases that ran, in the order they ended.
+    pub rows: Vec<CaseRow>,
+    /// Per case that ran (and `sweep` for the sweep itself): its warnings.
+    pub warnings: Vec<(String, Vec<String>)>,
+    /// The cases that failed: `case <name>: <why>`.
+    pub errors: Vec<String>,
+    /// The cases the shard selected.
+    pub selected: usize,
+    /// The GAF sweeps and fits made.
+    pub fits: usize,
+}
+
+/// Runs the cases of `sweep` selected by `shard`; each finished run goes to `write_case`,
+/// which returns its warnings. `stop` (Ctrl-C) ends every running time loop early and skips
+/// the cases not yet started.
+pub fn run<E: std::fmt::Display>(
+    sweep: &Sweep,
+    shard: Option<Shard>,
+    progress: &dyn Progress,
+    stop: &AtomicBool,
+    write_case: impl Fn(&SweepCase, &RunResult) -> Result<Vec<String>, E> + Sync,
+) -> Result<SweepRun, PipelineError> {
+    let selected: Vec<&SweepCase> = sweep
+        .cases
+        .iter()
+        .filter(|c| shard.is_none_or(|s| s.selects(c.index)))
+        .collect();
+    let fits = fits_by_mach(&selected, progress)?;
+    progress.start(
+        &format!("sweep {}", sweep.parameter),
+        selected.len() as u64,
+        "cases",
+    );
+    // Per case: its row and warnings, or None when skipped after Ctrl-C.
+    type Outcome = Result<Option<(CaseRow, Vec<String>)>, String>;
+    let results: Vec<Outcome> = selected
+        .par_iter()
+        .map(|case| {
+            if stop.load(Ordering::SeqCst) {
+                return Ok(None);
+            }
+            let failed = |e: &dyn std::fmt::Display| format!("case {}: {e}", case.name);
+            let fit = fits
+                .iter()
+                .find(|(m, _)| *m == case.case.model.mach.to_bits())
+                .map(|(_, f)| f);
+            let result = case
+                .case
+                .simulate(fit, &Silent, stop)
+                .map_err(|e| failed(&e))?;
+            let written = write_case(case, &result).map_err(|e| failed(&e))?;
+            progress.advance(1);
+            let warnings = result.warnings.iter().map(ToString::to_string);
+            Ok(Some((
+                CaseRow::of(case, &result),
+                warnings.chain(written).collect(),
+            )))
+        })
+        .collect();
+    progress.finish();
+    let mut out = SweepRun {
+        rows: Vec::new(),
+        warnings: Vec::new(),
+        errors: Vec::new(),
+        selected: selected.len(),
+        fits: fits.len(),
+    };
+    let mut skipped = 0;
+    for r in results {
+        match r {
+            Ok(Some((row, w))) => {
+                out.warnings.push((row.name.clone(), w));
+                out.rows.push(row);
+            }
+            Ok(None) => skipped += 1,
+            Err(e) => out.errors.push(e),
+        }
+    }
+    if skipped > 0 {
+        out.warnings.push((
+            "sweep".to_string(),
+            vec![format!(
+                "interrupted (Ctrl-C): {skipped} of {} cases not run",
+                selected.len()
+            )],
+        ));
+    }
+    Ok(out)
+}
+
+/// One fit per distinct Mach number (bit-equal) of the cases, in order, one at a time.
+fn fits_by_mach(
+    cases: &[&SweepCase],
+    progress: &dyn Progress,
+) -> Result<Vec<(u64, rfa::Fit)>, PipelineError> {
+    let mut machs: Vec<u64> = Vec::new();
+    for c in cases {
+        let m = c.case.model.mach.to_bits();
+        if !machs.contains(&m) {
+            machs.push(m);
+        }
+    }
+    let mut fits = Vec::new();
+    for (i, m) in machs.iter().enumerate() {
+        let case = cases
+            .iter()
+            .find(|c| c.case.model.mach.to_bits() == *m)
+            .expect("a case of this Mach");
+        if machs.len() > 1 {
+            progress.stage(&format!(
+                "fit {}/{}: M = {}",
+                i + 1,
+                machs.len(),
+                f64::from_bits(*m)
+            ));
+        }
+        fits.push((*m, case.case.fit_aero(progress)?));
+    }
+    Ok(fits)
+}
