@@ -13,8 +13,8 @@ use std::path::Path;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use doublet::aero::aic::assemble;
 use doublet::aero::dense::solve_in_place;
+use doublet::input::parse;
 use doublet::pipeline::Case;
-use doublet::scenario::parse;
 use faer::prelude::*;
 
 fn wing(

@@ -6,7 +6,7 @@
 //! in [`aero::gaf`] the generalized aerodynamic forces over k) -> [`rfa`] (Roger's
 //! approximation, fitted with Clarabel) -> [`structure`] and [`statespace`] (the coupled
 //! aeroelastic model) -> [`sim`] (gusts, commands, integration) and [`flutter`]. At the edge:
-//! [`scenario`] and [`sweep`] (TOML input -> a validated [`pipeline::Case`]), [`pipeline`]
+//! [`input`] (scenario files and `[sweep]` -> a validated [`pipeline::Case`]), [`pipeline`]
 //! (a case stage by stage, and sweeps of cases), [`output`] and [`log`] (what the commands
 //! write) and the `doublet` binary. Every stage takes plain typed values; no scenario file is
 //! needed, and the library never prints ([`progress`] reports long work to an observer):
@@ -100,6 +100,7 @@ pub mod export;
 pub mod files;
 pub mod flutter;
 pub mod geometry;
+pub mod input;
 pub mod kernel;
 pub mod log;
 pub mod numerics;
@@ -108,9 +109,7 @@ pub mod pipeline;
 pub mod plot;
 pub mod progress;
 pub mod rfa;
-pub mod scenario;
 pub mod sim;
 pub mod statespace;
 pub mod structure;
-pub mod sweep;
 pub mod units;

@@ -83,7 +83,7 @@ enum Command {
         out: Option<PathBuf>,
         /// Run only the sweep cases whose index (0-based) is i mod n, 0 <= i < n (one shard
         /// of a job array); writes sweep_summary.shard-i-of-n.json / .csv.
-        #[arg(long, value_name = "I/N", value_parser = doublet::sweep::parse_shard)]
+        #[arg(long, value_name = "I/N", value_parser = doublet::input::sweep::parse_shard)]
         shard: Option<doublet::pipeline::sweep::Shard>,
         /// Stream the Rerun recording to a viewer (a running one, or `rerun` from PATH)
         /// instead of writing run.rrd; the file is written when no viewer can be had.

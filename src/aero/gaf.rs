@@ -320,7 +320,7 @@ mod tests {
     use std::path::Path;
 
     use super::*;
-    use crate::scenario::parse;
+    use crate::input::parse;
 
     const WING: &str = r#"
 [reference]

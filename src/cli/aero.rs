@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use doublet::aero::resolution;
+use doublet::input;
 use doublet::output::aero as report;
-use doublet::scenario;
 
 pub fn command(
     file: &Path,
@@ -12,7 +12,7 @@ pub fn command(
     out: Option<PathBuf>,
     no_files: bool,
 ) -> anyhow::Result<()> {
-    let case = scenario::load(file)?;
+    let case = input::load(file)?;
     for w in resolution::mesh_warnings(&case.model.mesh, &case.reduced_frequencies) {
         eprintln!("warning: {}: {w}", case.file.display());
     }

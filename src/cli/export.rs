@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::bail;
 use doublet::export::{Export, Format, Truncation};
-use doublet::scenario;
+use doublet::input;
 
 /// `--format`.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -103,7 +103,7 @@ pub fn command(
 ) -> anyhow::Result<()> {
     // The options are checked before the (slower) model build.
     let method = truncation(reduce, order, band)?;
-    let case = scenario::load(file)?;
+    let case = input::load(file)?;
     let export = Export::build(&case, method, &super::progress::Bars::default())?;
     super::warn(&export.fit.warnings);
     let dir = super::output_dir(out, &case.name);

@@ -2,9 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
+use doublet::input;
 use doublet::output::fit::{fit_json, header, table, write_files};
 use doublet::rfa::Samples;
-use doublet::scenario;
 
 pub fn command(
     file: &Path,
@@ -12,7 +12,7 @@ pub fn command(
     out: Option<PathBuf>,
     no_files: bool,
 ) -> anyhow::Result<()> {
-    let case = scenario::load(file)?;
+    let case = input::load(file)?;
     case.check_row_names()?;
     let gaf = doublet::aero::gaf::sweep(
         &case.model,

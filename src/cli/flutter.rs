@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use doublet::flutter::analyse;
+use doublet::input;
 use doublet::output::flutter::{table, to_json, write_files};
 use doublet::progress::{Progress, Silent};
-use doublet::scenario;
 
 pub fn command(
     file: &Path,
@@ -13,7 +13,7 @@ pub fn command(
     out: Option<PathBuf>,
     no_files: bool,
 ) -> anyhow::Result<()> {
-    let case = scenario::load(file)?;
+    let case = input::load(file)?;
     let settings = case.flutter_settings()?;
     let bars = super::progress::Bars::default();
     let progress: &dyn Progress = if json { &Silent } else { &bars };

@@ -5,11 +5,11 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::bail;
+use doublet::input;
+use doublet::input::sweep::load;
 use doublet::output::run::{write_files, write_files_to};
 use doublet::output::sweep::{merge, summary_json, summary_text, write_summary};
 use doublet::pipeline::sweep::{self, Shard};
-use doublet::scenario;
-use doublet::sweep::load;
 
 /// `doublet run FILE [--out DIR] [--shard i/n] [--spawn]`: a sweep when the file has
 /// `[sweep]`, else one run.
@@ -112,7 +112,7 @@ fn single(file: &Path, out: Option<PathBuf>, spawn: bool) -> anyhow::Result<()> 
     // Installed first, so that Ctrl-C during the sweep and fit stops before the first step and
     // still writes the files.
     let stop = super::interrupt_flag();
-    let case = scenario::load(file)?;
+    let case = input::load(file)?;
     let result = case.simulate(None, &super::progress::Bars::default(), stop)?;
     super::warn(&result.warnings);
     let dir = super::output_dir(out, &case.name);

@@ -4,7 +4,7 @@
 //! Case --gaf()--> GafTable --fit()--> rfa::Fit --state_space()--> StateSpace --simulate()--> RunResult
 //! ```
 //!
-//! A [`Case`] is what a scenario file says once validated ([`crate::scenario::load`] makes
+//! A [`Case`] is what a scenario file says once validated ([`crate::input::load`] makes
 //! one), or what a caller builds in code. Each stage returns its result and its warnings as
 //! values; none prints. Long stages report to a [`Progress`] observer; the time loop stops
 //! when the caller's `stop` flag is set (Ctrl-C in the binary).

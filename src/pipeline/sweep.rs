@@ -1,4 +1,4 @@
-//! A sweep of cases ([`crate::sweep`] reads the `[sweep]` table): the cases that share a Mach
+//! A sweep of cases ([`crate::input::sweep`] reads the `[sweep]` table): the cases that share a Mach
 //! number share one GAF sweep and Roger fit (the fit is in reduced frequency; airspeed,
 //! density, gust and commands enter only the state space and its inputs). The fits are made
 //! one after the other (the DPM assembly is itself parallel and each holds its AIC matrix);

@@ -164,7 +164,7 @@ pub enum CommandError {
         line: usize,
         message: String,
     },
-    /// The same form as `ScenarioError::Invalid`.
+    /// The same form as `InputError::Invalid`.
     #[error("{}: `{key}`: {message}", file.display())]
     Invalid {
         file: PathBuf,

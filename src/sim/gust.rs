@@ -361,7 +361,7 @@ impl Gust {
 }
 
 /// A gust input error, naming the file, the key and what is allowed (the same form as
-/// `ScenarioError::Invalid`).
+/// `InputError::Invalid`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}: `{key}`: {message}", file.display())]
 pub struct GustError {

@@ -183,7 +183,7 @@ impl ShapingFilter {
 }
 
 /// Zero-order-hold discretisation: exp([[A, B], [0, 0]] dt) = [[A_d, B_d], [0, I]], so
-/// x[k+1] = A_d x[k] + B_d u[k] is exact for u constant over each step (Franklin, Powell &
+/// x\[k+1\] = A_d x\[k\] + B_d u\[k\] is exact for u constant over each step (Franklin, Powell &
 /// Workman, "Digital Control of Dynamic Systems", §6.3).
 pub fn discretize_zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, dt: f64) -> (DMatrix<f64>, DMatrix<f64>) {
     let (n, m) = (a.nrows(), b.ncols());
@@ -197,7 +197,7 @@ pub fn discretize_zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, dt: f64) -> (DMatrix<f
     )
 }
 
-/// x[k+1] = A_d x[k] + B_d u[k], y[k] = C x[k] + D u[k] (outputs [w_g, dw_g/dt]).
+/// x\[k+1\] = A_d x\[k\] + B_d u\[k\], y\[k\] = C x\[k\] + D u\[k\] (outputs [w_g, dw_g/dt]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiscreteFilter {
     pub ad: DMatrix<f64>,

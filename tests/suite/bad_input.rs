@@ -1,10 +1,10 @@
-//! Bad scenario input, one test per class: every error is a `ScenarioError` whose message
+//! Bad scenario input, one test per class: every error is a `InputError` whose message
 //! names the file, the key, and says what is allowed. Nothing panics.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use doublet::scenario::{MAX_ELEMENTS, ScenarioError, load, parse};
+use doublet::input::{InputError, MAX_ELEMENTS, load, parse};
 
 use crate::common::Edit;
 
@@ -50,7 +50,7 @@ fn edit(from: &str, to: &str) -> String {
 }
 
 /// Parses `text`, expects an error and returns it with its message.
-fn error_of(text: &str) -> (ScenarioError, String) {
+fn error_of(text: &str) -> (InputError, String) {
     match parse(text, Path::new(FILE)) {
         Ok(s) => panic!(
             "expected an error, got a valid scenario with {} elements for:\n{text}",
@@ -68,11 +68,11 @@ fn error_of(text: &str) -> (ScenarioError, String) {
 fn assert_invalid(text: &str, key: &str, words: &[&str]) {
     let (e, message) = error_of(text);
     match &e {
-        ScenarioError::Invalid { file, key: k, .. } => {
+        InputError::Invalid { file, key: k, .. } => {
             assert_eq!(file, Path::new(FILE), "{message}");
             assert_eq!(k, key, "wrong key in: {message}");
         }
-        other => panic!("expected ScenarioError::Invalid on `{key}`, got {other:?}"),
+        other => panic!("expected InputError::Invalid on `{key}`, got {other:?}"),
     }
     assert!(message.contains(FILE), "file not named in: {message}");
     assert!(
@@ -89,8 +89,8 @@ fn assert_invalid(text: &str, key: &str, words: &[&str]) {
 fn assert_syntax(text: &str, words: &[&str]) {
     let (e, message) = error_of(text);
     assert!(
-        matches!(e, ScenarioError::Syntax { .. }),
-        "expected ScenarioError::Syntax, got {e:?}"
+        matches!(e, InputError::Syntax { .. }),
+        "expected InputError::Syntax, got {e:?}"
     );
     assert!(message.contains(FILE), "file not named in: {message}");
     for w in words {
@@ -728,18 +728,18 @@ fn too_many_elements_are_rejected_before_any_allocation() {
 fn missing_file() {
     let path = Path::new("/nonexistent-doublet-dir/no_such_scenario.toml");
     match load(path) {
-        Err(ScenarioError::Io { file, source }) => {
+        Err(InputError::Io { file, source }) => {
             assert_eq!(file, path);
             assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
-            let message = ScenarioError::Io { file, source }.to_string();
+            let message = InputError::Io { file, source }.to_string();
             assert!(message.contains("no_such_scenario.toml"), "{message}");
             assert!(message.contains("cannot read"), "{message}");
         }
-        other => panic!("expected ScenarioError::Io, got {other:?}"),
+        other => panic!("expected InputError::Io, got {other:?}"),
     }
     // A folder is not a file either.
     let dir = std::env::temp_dir();
-    assert!(matches!(load(&dir), Err(ScenarioError::Io { .. })));
+    assert!(matches!(load(&dir), Err(InputError::Io { .. })));
 }
 
 #[test]

@@ -15,10 +15,10 @@ use doublet::export::reduce::{
     modal_truncation, sigma_max,
 };
 use doublet::export::{Export, Format, Truncation};
+use doublet::input;
 use doublet::pipeline::Case;
 use doublet::progress::Silent;
 use doublet::rfa::Fit;
-use doublet::scenario;
 use doublet::statespace::StateSpace;
 use nalgebra::DMatrix;
 use serde_json::Value;
@@ -37,7 +37,7 @@ struct Built {
 fn built() -> &'static Built {
     static B: OnceLock<Built> = OnceLock::new();
     B.get_or_init(|| {
-        let scenario = scenario::load(Path::new(SCENARIO)).unwrap();
+        let scenario = input::load(Path::new(SCENARIO)).unwrap();
         let (model, fit) = scenario.build_model(&Silent).unwrap();
         Built {
             scenario,
@@ -668,7 +668,7 @@ fn bad_input_is_an_error_naming_the_option() {
         "{err}"
     );
     // A scenario without [structure].
-    let s = scenario::load(Path::new("scenarios/paper_fig05_rectangular_pitch.toml")).unwrap();
+    let s = input::load(Path::new("scenarios/paper_fig05_rectangular_pitch.toml")).unwrap();
     let err = Export::build(&s, None, &Silent).err().unwrap().to_string();
     assert!(err.contains("structure"), "{err}");
     // The command line: an error message and exit status 1, never a panic.

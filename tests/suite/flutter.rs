@@ -7,9 +7,9 @@ use std::process::Command;
 
 use doublet::aero::gaf;
 use doublet::flutter::{self, pk::PkModel};
+use doublet::input;
 use doublet::pipeline::Case;
 use doublet::progress::Silent;
-use doublet::scenario;
 use num_complex::Complex64;
 
 use crate::common;
@@ -59,8 +59,8 @@ time_step = 0.001
 
 const FLUTTER: &str = "[flutter]\nairspeed_range = [20.0, 300.0]\nn_airspeeds = 29\n";
 
-fn parse(text: &str) -> Result<Case, scenario::ScenarioError> {
-    scenario::parse(text, Path::new("section_flutter.toml"))
+fn parse(text: &str) -> Result<Case, input::InputError> {
+    input::parse(text, Path::new("section_flutter.toml"))
 }
 
 fn section() -> Case {
@@ -364,7 +364,7 @@ fn goland_coarse_mesh_both_methods_agree() {
         })
         .collect::<Vec<_>>()
         .join("\n");
-    let s = scenario::parse(&text, Path::new(path)).unwrap();
+    let s = input::parse(&text, Path::new(path)).unwrap();
     let r = common::flutter(&s, None).unwrap();
     let e = r.eigen.as_ref().unwrap().flutter().unwrap().clone();
     let p = r.pk.as_ref().unwrap().flutter().unwrap().clone();

@@ -1,4 +1,4 @@
-//! Property tests: `doublet::scenario::parse` returns `Ok` or `Err` on any text and never
+//! Property tests: `doublet::input::parse` returns `Ok` or `Err` on any text and never
 //! panics; a scenario it accepts (small enough to solve quickly) solves to finite loads.
 //!
 //! Inputs: (a) random bytes, random text and random TOML-ish token soup; (b) valid scenarios
@@ -11,7 +11,7 @@ use std::ops::Range;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 
-use doublet::scenario::{MAX_ELEMENTS, parse};
+use doublet::input::{MAX_ELEMENTS, parse};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 

@@ -199,7 +199,7 @@ fn gla_example_designs_and_alleviates() {
     assert!(worst <= 1e-9, "command.flap != K y: {worst:e}");
 
     // The committed closed-loop scenario (committed gain) gives the same response.
-    let s = doublet::scenario::load(&manifest().join("examples/gla/gla_closed_loop.toml")).unwrap();
+    let s = doublet::input::load(&manifest().join("examples/gla/gla_closed_loop.toml")).unwrap();
     let r = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let i = r.model.output_index("root_bending_moment").unwrap();
     let committed_peak = r.outputs.iter().map(|y| y[i].abs()).fold(0.0, f64::max);

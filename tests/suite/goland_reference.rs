@@ -12,7 +12,7 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use doublet::scenario;
+use doublet::input;
 use doublet::structure::beam::{Beam, BeamModes, Profile};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -181,7 +181,7 @@ fn doublet_flutter(nchord: usize, nspan: usize, density: f64) -> (f64, f64) {
         .edit_first("nspan = 40", &format!("nspan = {nspan}"))
         .edit_first("density = 1.02", &format!("density = {density}"))
         .edit_first("method = \"both\"", "method = \"pk\"");
-    let s = scenario::parse(&text, Path::new("goland.toml")).unwrap();
+    let s = input::parse(&text, Path::new("goland.toml")).unwrap();
     let r = common::flutter(&s, None).unwrap();
     let c = r.flutter().expect("flutter in range");
     (c.airspeed, c.frequency)

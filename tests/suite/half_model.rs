@@ -11,9 +11,9 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
+use doublet::input;
 use doublet::pipeline::Case;
 use doublet::progress::Silent;
-use doublet::scenario;
 use doublet::structure::{ModeShape, aero_mode};
 
 use crate::common;
@@ -24,7 +24,7 @@ use crate::common::Edit;
 const IDENTITY: f64 = 1e-8;
 
 fn parse(text: &str, name: &str) -> Case {
-    scenario::parse(text, Path::new(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    input::parse(text, Path::new(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// Flutter speed and frequency of both methods, and the in-vacuo frequencies.

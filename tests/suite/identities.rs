@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use doublet::scenario::parse;
+use doublet::input::parse;
 use num_complex::Complex64;
 
 const FLOW: &str = r#"

@@ -24,8 +24,8 @@ use std::path::Path;
 use num_complex::Complex64;
 
 use doublet::aero::gaf;
+use doublet::input::parse;
 use doublet::rfa::{self, Samples};
-use doublet::scenario::parse;
 
 use crate::common::*;
 

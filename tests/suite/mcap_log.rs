@@ -5,11 +5,11 @@
 use std::collections::{BTreeMap, HashMap};
 use std::sync::atomic::AtomicBool;
 
+use doublet::input;
 use doublet::log::channels::{AERO_STATES, CONTROL, EVENTS, GUST, LOADS, STRUCTURE, field_name};
 use doublet::log::mcap::{TF, WING};
 use doublet::output::run::write_files;
 use doublet::progress::Silent;
-use doublet::scenario;
 
 use crate::common;
 use crate::common::Edit;
@@ -37,7 +37,7 @@ fn expected_topic(column: &str) -> &'static str {
 
 #[test]
 fn run_mcap_matches_timeseries() {
-    let s = scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
+    let s = input::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let dir = common::temp_dir("mcap", "bact");
     write_files(&dir, &s, &result).unwrap();
@@ -252,7 +252,7 @@ fn run_mcap_matches_timeseries() {
 /// holding the time simulated.
 #[test]
 fn interrupted_run_leaves_finished_mcap() {
-    let s = scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
+    let s = input::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(true)).unwrap();
     assert!(result.interrupted);
     let dir = common::temp_dir("mcap", "interrupted");
@@ -290,7 +290,7 @@ fn unstable_flight_logs_a_flutter_warning() {
         .unwrap()
         .edit("airspeed = 98.6 ", "airspeed = 260.0")
         .edit("duration = 1.5 ", "duration = 0.2");
-    let s = scenario::parse(&text, std::path::Path::new("scenarios/fast.toml")).unwrap();
+    let s = input::parse(&text, std::path::Path::new("scenarios/fast.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     assert!(
         result.max_real_eigenvalue > 0.0,
@@ -308,8 +308,8 @@ fn unstable_flight_logs_a_flutter_warning() {
             .starts_with("warning: the aeroelastic model is unstable")
     }));
     let stable = doublet::log::channels::events(
-        &scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap(),
-        &scenario::load(std::path::Path::new("scenarios/bact_section_gust.toml"))
+        &input::load(std::path::Path::new("scenarios/bact_section_gust.toml")).unwrap(),
+        &input::load(std::path::Path::new("scenarios/bact_section_gust.toml"))
             .unwrap()
             .simulate(None, &Silent, &AtomicBool::new(false))
             .unwrap(),

@@ -10,9 +10,9 @@ use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
+use doublet::input;
 use doublet::output::run::write_files;
 use doublet::progress::Silent;
-use doublet::scenario;
 
 use crate::common::external::{run_checked, tool_or_skip};
 
@@ -38,7 +38,7 @@ fn node_mcap_reader_accepts_run_mcap() {
             modules.display()
         );
     }
-    let s = scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap();
+    let s = input::load(Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let dir = std::env::temp_dir().join(format!("doublet_mcap_node_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -13,7 +13,7 @@
 
 use std::path::Path;
 
-use doublet::scenario::parse;
+use doublet::input::parse;
 use num_complex::Complex64;
 use serde_json::Value;
 

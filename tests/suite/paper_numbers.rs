@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
+use doublet::input::parse;
 use doublet::pipeline::Case;
-use doublet::scenario::parse;
 use num_complex::Complex64;
 
 /// The contract's AR 2 rectangular wing (chord 2 = 2b, semispan 2), pitching about mid-chord.

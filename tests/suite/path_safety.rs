@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use doublet::files::resolve_inside;
-use doublet::scenario::parse;
+use doublet::input::parse;
 
 #[test]
 fn resolve_inside_accepts_relative_paths_only() {

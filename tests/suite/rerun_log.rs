@@ -10,20 +10,20 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
+use doublet::input;
 use doublet::log::rerun::{RerunTarget, record};
 use doublet::log::wing::{self, WingFrames};
 use doublet::output::run::write_files;
 use doublet::pipeline::Case;
 use doublet::pipeline::RunResult;
 use doublet::progress::Silent;
-use doublet::scenario;
 
 use crate::common;
 use crate::common::external::{run_checked, tool_or_skip};
 
 /// The bundled scenario's run and its wing frames (it logs the wing by default).
 fn bundled() -> (Case, RunResult, WingFrames) {
-    let s = scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap();
+    let s = input::load(Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let frames = wing::frames(&s, &result)
         .unwrap()

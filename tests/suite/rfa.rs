@@ -6,9 +6,9 @@ use std::path::Path;
 use std::process::Command;
 
 use doublet::aero::gaf;
+use doublet::input::parse;
 use doublet::progress::Silent;
 use doublet::rfa::{self, LagChoice, RfaError, RfaSettings, Samples};
-use doublet::scenario::parse;
 use num_complex::Complex64;
 use serde_json::Value;
 

@@ -10,10 +10,10 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use doublet::aero::gaf::GafLayout;
+use doublet::input::{InputError, parse};
 use doublet::output::run::write_files;
 use doublet::pipeline::inputs_at;
 use doublet::progress::Silent;
-use doublet::scenario::{ScenarioError, parse};
 use doublet::sim::integrate::{rk4_step, zero_order_hold};
 
 use crate::common;
@@ -406,9 +406,7 @@ fn a_control_step_settles_on_the_static_solution() {
 fn error_of(text: &str) -> String {
     match parse(text, Path::new("case.toml")) {
         Ok(_) => panic!("expected an error"),
-        Err(e @ ScenarioError::Invalid { .. }) | Err(e @ ScenarioError::Syntax { .. }) => {
-            e.to_string()
-        }
+        Err(e @ InputError::Invalid { .. }) | Err(e @ InputError::Syntax { .. }) => e.to_string(),
         Err(e) => panic!("unexpected {e}"),
     }
 }

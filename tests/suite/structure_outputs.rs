@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
+use doublet::input::parse;
 use doublet::progress::Silent;
-use doublet::scenario::parse;
 use doublet::statespace::StateSpace;
 
 use crate::common::Edit;

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use doublet::sweep::{self, case_name, parse_shard};
+use doublet::input::sweep::{self, case_name, parse_shard};
 
 use crate::common;
 use crate::common::Edit;

@@ -19,8 +19,8 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use doublet::aero::gaf::{self, GafLayout};
+use doublet::input::parse;
 use doublet::progress::Silent;
-use doublet::scenario::parse;
 use doublet::sim::gust::Gust;
 
 use crate::common::Edit;

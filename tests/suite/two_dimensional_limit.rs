@@ -10,7 +10,7 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use doublet::scenario::parse;
+use doublet::input::parse;
 use num_complex::Complex64;
 
 use crate::common::*;

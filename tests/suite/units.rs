@@ -7,10 +7,10 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
+use doublet::input;
 use doublet::pipeline::Case;
 use doublet::pipeline::RunResult;
 use doublet::progress::Silent;
-use doublet::scenario;
 
 use crate::common;
 
@@ -91,7 +91,7 @@ n_airspeeds = 15
 }
 
 fn parse(text: &str) -> Case {
-    scenario::parse(text, Path::new("goland_units.toml")).unwrap()
+    input::parse(text, Path::new("goland_units.toml")).unwrap()
 }
 
 #[test]
@@ -169,7 +169,7 @@ fn goland_in_inches_is_goland_in_metres() {
 #[test]
 fn unknown_unit_systems_are_refused_with_the_choices() {
     let text = goland("imperial", 1.0, 1.0, 1.0);
-    let e = scenario::parse(&text, Path::new("u.toml"))
+    let e = input::parse(&text, Path::new("u.toml"))
         .err()
         .unwrap()
         .to_string();

@@ -5,15 +5,15 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
+use doublet::input;
 use doublet::log::wing::{frame_steps, frames, pressure_colour};
 use doublet::pipeline::Case;
 use doublet::progress::Silent;
-use doublet::scenario;
 
 use crate::common::Edit;
 
 fn bundled() -> Case {
-    scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap()
+    input::load(Path::new("scenarios/bact_section_gust.toml")).unwrap()
 }
 
 /// Σ_e Δp_e Δ_e b² against the `lift` output at every frame. Each element's fit is the same
@@ -110,7 +110,7 @@ fn held_flap_settles_on_the_steady_dpm_pressures() {
             "[[command]]\nsurface = \"flap\"\nkind = \"step\"\namplitude = 0.01\nstart = 0.0\n",
         );
     assert!(text.contains("[[command]]"), "the scenario edit applied");
-    let s = scenario::parse(&text, Path::new("scenarios/flap_hold.toml")).unwrap();
+    let s = input::parse(&text, Path::new("scenarios/flap_hold.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let wing = frames(&s, &result).unwrap().unwrap();
     let last = wing.frames.last().unwrap();
@@ -204,7 +204,7 @@ fn frames_are_decimated_at_the_set_rate() {
     assert_eq!(frame_steps(5, 0.1, 100.0), vec![0, 1, 2, 3, 4]);
     let text = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap()
         + "\n[log]\nwing_frame_rate = 10.0\n";
-    let s = scenario::parse(&text, Path::new("scenarios/rate.toml")).unwrap();
+    let s = input::parse(&text, Path::new("scenarios/rate.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     let wing = frames(&s, &result).unwrap().unwrap();
     // 1.5 s at 10 frames/s: every 200 steps from 0 -> 16 frames.
@@ -212,7 +212,7 @@ fn frames_are_decimated_at_the_set_rate() {
     assert!(wing.frames.windows(2).all(|w| w[1].step - w[0].step == 200));
     let off = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap()
         + "\n[log]\nwing = false\n";
-    let s = scenario::parse(&off, Path::new("scenarios/off.toml")).unwrap();
+    let s = input::parse(&off, Path::new("scenarios/off.toml")).unwrap();
     let result = s.simulate(None, &Silent, &AtomicBool::new(false)).unwrap();
     assert!(frames(&s, &result).unwrap().is_none());
     assert!(
@@ -233,7 +233,7 @@ fn bad_log_settings_are_named() {
         ("[log]\nwing_rate = 5.0\n", "wing_rate"),
     ] {
         let text = format!("{base}\n{extra}");
-        let err = scenario::parse(&text, Path::new("scenarios/bad.toml")).unwrap_err();
+        let err = input::parse(&text, Path::new("scenarios/bad.toml")).unwrap_err();
         let msg = err.to_string();
         assert!(msg.contains("bad.toml") && msg.contains(needle), "{msg}");
     }

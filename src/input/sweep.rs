@@ -34,8 +34,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::input::InputError;
 use crate::pipeline::sweep::{Shard, Sweep, SweepCase};
-use crate::scenario::{self, ScenarioError};
 use crate::sim::gust::{MAX_GRADIENT, MIN_GRADIENT};
 use crate::units::UnitSystem;
 
@@ -97,8 +97,8 @@ pub fn case_name(parameter: &str, value: f64) -> String {
         .collect()
 }
 
-fn invalid(file: &Path, key: &str, message: impl std::fmt::Display) -> ScenarioError {
-    ScenarioError::Invalid {
+fn invalid(file: &Path, key: &str, message: impl std::fmt::Display) -> InputError {
+    InputError::Invalid {
         file: file.to_path_buf(),
         key: key.into(),
         message: message.to_string(),
@@ -106,8 +106,8 @@ fn invalid(file: &Path, key: &str, message: impl std::fmt::Display) -> ScenarioE
 }
 
 /// Reads a scenario file; `Ok(None)` when it has no `[sweep]` table.
-pub fn load(file: &Path) -> Result<Option<Sweep>, ScenarioError> {
-    let text = std::fs::read_to_string(file).map_err(|source| ScenarioError::Io {
+pub fn load(file: &Path) -> Result<Option<Sweep>, InputError> {
+    let text = std::fs::read_to_string(file).map_err(|source| InputError::Io {
         file: file.to_path_buf(),
         source,
     })?;
@@ -116,13 +116,13 @@ pub fn load(file: &Path) -> Result<Option<Sweep>, ScenarioError> {
 
 /// Parses scenario text with a `[sweep]` table into its validated cases (`Ok(None)` without
 /// the table); `file` is used in messages and to resolve the scenario's file references.
-pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, ScenarioError> {
+pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
     let mut table: toml::Table = match toml::from_str(text) {
         Ok(t) => t,
         // The scenario parser gives the syntax error in its usual form.
         Err(_) => {
-            scenario::parse(text, file)?;
-            return Err(ScenarioError::Syntax {
+            super::parse(text, file)?;
+            return Err(InputError::Syntax {
                 file: file.to_path_buf(),
                 message: "not a TOML table".into(),
             });
@@ -178,7 +178,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, ScenarioError> {
         set_value(&mut case, parameter, value);
         let case_text = toml::to_string(&case)
             .map_err(|e| invalid(file, &key, format!("cannot write case {name}: {e}")))?;
-        let case = scenario::parse(&case_text, file)
+        let case = super::parse(&case_text, file)
             .map_err(|e| invalid(file, &key, format!("{parameter} = {value}: {e}")))?;
         cases.push(SweepCase {
             index,

@@ -1,0 +1,221 @@
+//! The scenario file as written (serde): every table and key, unknown keys rejected. The
+//! validation ([`super::parse`]) turns it into a [`crate::pipeline::Case`].
+
+use serde::Deserialize;
+
+use crate::sim::gust::GustInput;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Folder name under logs/; defaults to the file stem.
+    pub name: Option<String>,
+    pub reference: ReferenceInput,
+    pub flow: FlowInput,
+    #[serde(default)]
+    pub surface: Vec<SurfaceInput>,
+    #[serde(default)]
+    pub control_surface: Vec<ControlSurfaceInput>,
+    pub aero: AeroInput,
+    /// Options of `doublet fit` (Roger's approximation); defaults when absent.
+    pub rfa: Option<RfaInput>,
+    /// The structural model of `doublet run` (its `kind` picks the table's keys, see
+    /// [`crate::structure`]); with it the aero modes are built from the structure.
+    pub structure: Option<toml::Value>,
+    /// Control-surface actuators of `doublet run`.
+    #[serde(default)]
+    pub actuator: Vec<ActuatorInput>,
+    /// Flight condition of `doublet run`.
+    pub flight: Option<FlightInput>,
+    /// Time integration of `doublet run`.
+    pub simulation: Option<SimulationInput>,
+    /// The gust of `doublet run` ([`crate::sim::gust::GustInput`]).
+    pub gust: Option<GustInput>,
+    /// Control-surface commands of `doublet run`: `surface` (the actuated control surface)
+    /// plus the keys of [`crate::sim::command::CommandInput`].
+    #[serde(default)]
+    pub command: Vec<toml::Table>,
+    /// Closed loop of `doublet run`: a gain file ([`crate::statespace::feedback`]).
+    pub feedback: Option<FeedbackInput>,
+    /// What the run logs hold beyond the signals ([`crate::log`]).
+    pub log: Option<LogInput>,
+    /// A parameter sweep of `doublet run`, checked and expanded by [`crate::input::sweep`]; the
+    /// scenario itself is validated without it.
+    pub sweep: Option<toml::Value>,
+    /// `doublet flutter` ([`crate::flutter`]).
+    pub flutter: Option<FlutterInput>,
+}
+
+/// `[flutter]`: the airspeeds (TAS, in the scenario's units) and methods of `doublet flutter`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlutterInput {
+    pub airspeeds: Option<Vec<f64>>,
+    pub airspeed_range: Option<Vec<f64>>,
+    pub n_airspeeds: Option<i64>,
+    pub method: Option<String>,
+    pub k: Option<Vec<f64>>,
+}
+
+/// `[log]`: the 3-D wing of the run logs.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogInput {
+    /// Log the deformed wing with its pressure colours (default true).
+    pub wing: Option<bool>,
+    /// Wing frames per second of simulated time (default [`crate::pipeline::DEFAULT_WING_FRAME_RATE`]).
+    pub wing_frame_rate: Option<f64>,
+}
+
+/// `[feedback]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeedbackInput {
+    /// JSON gain file, relative to the scenario file's folder.
+    pub gain_file: String,
+}
+
+/// `[[actuator]]`: the dynamics from command to deflection of one control surface.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorInput {
+    /// The `[[control_surface]]` it drives.
+    pub surface: String,
+    /// 1 (δ' = ω (u - δ)) or 2 (δ'' = ω² (u - δ) - 2 ζ ω δ'); default 2.
+    pub order: Option<i64>,
+    /// ω / 2π, Hz: the bandwidth (order 1) or natural frequency (order 2).
+    pub frequency: f64,
+    /// ζ (order 2 only), default 0.7.
+    pub damping: Option<f64>,
+}
+
+/// `[flight]`: true airspeed, in the scenario's units.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlightInput {
+    /// U, TAS; needed by `doublet run` and `export`, not by `flutter` (its own airspeeds).
+    pub airspeed: Option<f64>,
+    /// ρ.
+    pub density: f64,
+    /// The altitude, in the length unit (for the CS-25 gust velocity when `[gust]` gives no amplitude nor altitude); default 0.
+    pub altitude: Option<f64>,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationInput {
+    /// s, > 0.
+    pub duration: f64,
+    /// s, > 0 and at most the duration.
+    pub time_step: f64,
+    /// s: when the gust front reaches x = 0 (default 0).
+    pub gust_start_time: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceInput {
+    /// b: lengths are divided by it and k = ω b / U.
+    pub semichord: f64,
+    /// The consistent unit system of every dimensional value ([`crate::units::UnitSystem::NAMES`]);
+    /// default "SI".
+    pub units: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowInput {
+    pub mach: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceInput {
+    pub name: String,
+    pub root_le: Vec<f64>,
+    pub root_chord: f64,
+    pub tip_le: Vec<f64>,
+    pub tip_chord: f64,
+    pub nchord: Option<i64>,
+    pub nspan: Option<i64>,
+    pub chord_divisions: Option<Vec<f64>>,
+    pub span_divisions: Option<Vec<f64>>,
+    #[serde(default)]
+    pub mirror: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSurfaceInput {
+    pub name: String,
+    pub surface: String,
+    pub span: Vec<f64>,
+    pub hinge_chord_fraction: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroInput {
+    /// The k of `doublet aero`; `doublet fit` and `doublet run` sample the `[rfa]` k list.
+    pub k: Vec<f64>,
+    #[serde(default)]
+    pub moment_axis_x: f64,
+    /// "symmetric" (default) or "antisymmetric"; used when every surface is mirrored.
+    pub symmetry: Option<String>,
+    #[serde(default)]
+    pub mode: Vec<ModeInput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModeInput {
+    pub name: String,
+    pub kind: String,
+    pub axis_x: Option<f64>,
+    pub surface: Option<String>,
+    pub x_gust: Option<f64>,
+    pub h_upwash: Option<Vec<f64>>,
+    pub slope_upwash: Option<Vec<f64>>,
+    pub h_doublet: Option<Vec<f64>>,
+}
+
+/// The `[rfa]` table of `doublet fit` (see [`crate::rfa::settings`] for the meaning and
+/// defaults of each key).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RfaInput {
+    /// Reduced frequencies to sample (default [`crate::rfa::settings::DEFAULT_K`]).
+    pub k: Option<Vec<f64>>,
+    /// Explicit lags β_j of the motion columns (or give `n_lags`).
+    pub lags: Option<Vec<f64>>,
+    pub n_lags: Option<i64>,
+    /// "karpel" (default) or "roger": how `n_lags` lags are spread.
+    pub lag_rule: Option<String>,
+    /// A separate lag set for the gust columns.
+    pub gust_lags: Option<Vec<f64>>,
+    pub gust_n_lags: Option<i64>,
+    #[serde(default)]
+    pub optimize_lags: bool,
+    /// Q(0) exact (default true).
+    pub exact_at_zero: Option<bool>,
+    /// One more sampled k where the fit is exact.
+    pub exact_at_k: Option<f64>,
+    /// A2 = 0 (default false).
+    #[serde(default)]
+    pub drop_a2: bool,
+    /// "relative" (default) or "absolute".
+    pub weighting: Option<String>,
+    /// One weight per k sample (sorted k order).
+    pub k_weights: Option<Vec<f64>>,
+    #[serde(default)]
+    pub entry_weight: Vec<EntryWeightInput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EntryWeightInput {
+    pub row: String,
+    pub column: String,
+    pub weight: f64,
+}

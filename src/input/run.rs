@@ -1,0 +1,255 @@
+//! What `doublet run` needs besides the plant: `[flight]`, `[simulation]`, `[gust]`,
+//! `[[command]]`, `[feedback]` and `[log]`.
+
+use std::path::Path;
+
+use crate::pipeline::{DEFAULT_WING_FRAME_RATE, LogSettings, RunSetup};
+use crate::sim::command::{Command, CommandError, CommandInput};
+use crate::statespace::Plant;
+use crate::statespace::feedback::GainFile;
+use crate::statespace::{Actuator, Flight};
+
+use super::file::{LogInput, ScenarioFile};
+use super::{Checked, MAX_TIME_STEPS, Validator};
+
+impl Validator<'_> {
+    /// `[flight]` and, when the file asks for a run, `[simulation]`, `[gust]` and
+    /// `[[command]]` of a scenario with a structure: the air density, the run tables (or why
+    /// there are none). A file with none of the run tables ([simulation], [gust], [[command]],
+    /// [feedback], [log], [sweep]) is a `fit` / `flutter` case: it needs no airspeed.
+    #[allow(clippy::type_complexity)]
+    pub(super) fn run_tables(
+        &self,
+        input: &ScenarioFile,
+        plant: &Plant,
+    ) -> Checked<(Option<f64>, Option<RunSetup>, Option<(String, String)>)> {
+        let Some(f) = &input.flight else {
+            return Err(self.error(
+                "flight",
+                format!(
+                    "missing: a [structure] needs [flight] with density ({}) and, for `doublet \
+                     run`, airspeed ({} TAS)",
+                    self.units.density(),
+                    self.units.speed()
+                ),
+            ));
+        };
+        let density = self.finite("flight.density", f.density)?;
+        if !(density > 0.0) {
+            return Err(self.error(
+                "flight.density",
+                format!("must be > 0 ({}), got {density}", self.units.density()),
+            ));
+        }
+        let asks_for_run = input.simulation.is_some()
+            || input.gust.is_some()
+            || !input.command.is_empty()
+            || input.feedback.is_some()
+            || input.log.is_some()
+            || input.sweep.is_some();
+        if !asks_for_run {
+            // Not a run: what `doublet run` would miss, checking an airspeed that is given.
+            let missing = match f.airspeed {
+                Some(u) => {
+                    self.airspeed(u)?;
+                    (
+                        "simulation".to_string(),
+                        "missing: [simulation] with duration and time_step (s)".to_string(),
+                    )
+                }
+                None => (
+                    "flight.airspeed".to_string(),
+                    format!(
+                        "missing: the true airspeed ({} TAS) of the run, and [simulation] with \
+                         duration and time_step (s)",
+                        self.units.speed()
+                    ),
+                ),
+            };
+            return Ok((Some(density), None, Some(missing)));
+        }
+        let Some(airspeed) = f.airspeed else {
+            return Err(self.error(
+                "flight.airspeed",
+                format!(
+                    "missing: a run needs the true airspeed ({} TAS)",
+                    self.units.speed()
+                ),
+            ));
+        };
+        let airspeed = self.airspeed(airspeed)?;
+        let altitude = self.finite("flight.altitude", f.altitude.unwrap_or(0.0))?;
+        let Some(sim) = &input.simulation else {
+            return Err(self.error(
+                "simulation",
+                "missing: a run needs [simulation] with duration and time_step (s)",
+            ));
+        };
+        let duration = self.finite("simulation.duration", sim.duration)?;
+        if !(duration > 0.0) {
+            return Err(self.error(
+                "simulation.duration",
+                format!("must be > 0 (s), got {duration}"),
+            ));
+        }
+        let time_step = self.finite("simulation.time_step", sim.time_step)?;
+        if !(time_step > 0.0) {
+            return Err(self.error(
+                "simulation.time_step",
+                format!("must be > 0 (s), got {time_step}"),
+            ));
+        }
+        if time_step > duration {
+            return Err(self.error(
+                "simulation.time_step",
+                format!("{time_step} s exceeds the duration {duration} s"),
+            ));
+        }
+        if duration / time_step > MAX_TIME_STEPS {
+            return Err(self.error(
+                "simulation.time_step",
+                format!(
+                    "{duration} s in steps of {time_step} s is {:.3e} steps; at most {MAX_TIME_STEPS:e}",
+                    duration / time_step
+                ),
+            ));
+        }
+        let gust_start_time = self.finite(
+            "simulation.gust_start_time",
+            sim.gust_start_time.unwrap_or(0.0),
+        )?;
+        let gust = match &input.gust {
+            Some(g) => {
+                let mut g = g.clone();
+                // The CS-25 design velocity takes [flight] altitude unless [gust] gives one.
+                if g.kind == "one_minus_cosine" && g.amplitude.is_none() && g.altitude.is_none() {
+                    g.altitude = Some(altitude);
+                }
+                let gust = g
+                    .validate_in(self.file, "gust", self.units.metre())
+                    .map_err(|e| self.error(e.key, e.message))?;
+                Some(gust)
+            }
+            None => None,
+        };
+        let commands = self.commands(&input.command, &plant.actuators)?;
+        let feedback = match &input.feedback {
+            Some(f) => {
+                let dir = self.file.parent().unwrap_or(Path::new("."));
+                let path = crate::files::resolve_inside(dir, &f.gain_file)
+                    .map_err(|m| self.error("feedback.gain_file", m))?;
+                Some(GainFile::read(&path).map_err(|m| self.error("feedback.gain_file", m))?)
+            }
+            None => None,
+        };
+        let log = self.log(input.log.as_ref(), time_step)?;
+        let run = RunSetup {
+            flight: Flight {
+                airspeed,
+                density,
+                altitude,
+            },
+            duration,
+            time_step,
+            gust_start_time,
+            gust,
+            commands,
+            feedback,
+            log,
+        };
+        Ok((Some(density), Some(run), None))
+    }
+
+    /// A true airspeed: finite and > 0.
+    pub(super) fn airspeed(&self, airspeed: f64) -> Checked<f64> {
+        let airspeed = self.finite("flight.airspeed", airspeed)?;
+        if !(airspeed > 0.0) {
+            return Err(self.error(
+                "flight.airspeed",
+                format!(
+                    "must be > 0 ({}, true airspeed), got {airspeed}",
+                    self.units.speed()
+                ),
+            ));
+        }
+        Ok(airspeed)
+    }
+
+    /// `[log]`: the wing frame rate must be finite, > 0 and at most one frame per time step.
+    pub(super) fn log(&self, input: Option<&LogInput>, time_step: f64) -> Checked<LogSettings> {
+        let wing = input.and_then(|l| l.wing).unwrap_or(true);
+        let rate = match input.and_then(|l| l.wing_frame_rate) {
+            Some(r) => {
+                let r = self.finite("log.wing_frame_rate", r)?;
+                if !(r > 0.0 && r <= 1.0 / time_step * (1.0 + 1e-9)) {
+                    return Err(self.error(
+                        "log.wing_frame_rate",
+                        format!(
+                            "must be > 0 and at most one frame per time step ({} 1/s), got {r}",
+                            1.0 / time_step
+                        ),
+                    ));
+                }
+                r
+            }
+            None => DEFAULT_WING_FRAME_RATE.min(1.0 / time_step),
+        };
+        Ok(LogSettings {
+            wing,
+            wing_frame_rate: rate,
+        })
+    }
+
+    /// `[[command]]`: `surface` names an actuated control surface, the other keys are the
+    /// signal's ([`CommandInput`]); the commands of one surface add up.
+    pub(super) fn commands(
+        &self,
+        input: &[toml::Table],
+        actuators: &[Actuator],
+    ) -> Checked<Vec<(usize, Command)>> {
+        let mut out = Vec::new();
+        for (i, table) in input.iter().enumerate() {
+            let key = format!("command[{i}]");
+            let mut table = table.clone();
+            let names: Vec<String> = actuators
+                .iter()
+                .map(|a| format!("`{}`", a.surface))
+                .collect();
+            let allowed = if names.is_empty() {
+                "none: add an [[actuator]] for the control surface".to_string()
+            } else {
+                names.join(", ")
+            };
+            let surface = match table.remove("surface") {
+                Some(toml::Value::String(s)) => s,
+                Some(other) => {
+                    return Err(self.error(
+                        format!("{key}.surface"),
+                        format!("must be a control-surface name (a string), got {other}"),
+                    ));
+                }
+                None => {
+                    return Err(self.error(
+                        format!("{key}.surface"),
+                        format!("missing: name the actuated control surface; allowed: {allowed}"),
+                    ));
+                }
+            };
+            let Some(a) = actuators.iter().position(|a| a.surface == surface) else {
+                return Err(self.error(
+                    format!("{key}.surface"),
+                    format!("`{surface}` has no [[actuator]]; allowed: {allowed}"),
+                ));
+            };
+            let signal: CommandInput = toml::Value::Table(table)
+                .try_into()
+                .map_err(|e| self.error(key.clone(), e.to_string().trim_end().to_string()))?;
+            let command = signal.validate(self.file, &key).map_err(|e| match e {
+                CommandError::Invalid { key, message, .. } => self.error(key, message),
+                other => self.error(key.clone(), other.to_string()),
+            })?;
+            out.push((a, command));
+        }
+        Ok(out)
+    }
+}
