@@ -102,6 +102,7 @@ pub mod flutter;
 pub mod geometry;
 pub mod input;
 pub mod kernel;
+pub mod key_error;
 pub mod log;
 pub mod numerics;
 pub mod output;

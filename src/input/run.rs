@@ -126,7 +126,7 @@ impl Validator<'_> {
                     g.altitude = Some(altitude);
                 }
                 let gust = g
-                    .validate_in(self.file, "gust", self.units.metre())
+                    .validate_in("gust", self.units.metre())
                     .map_err(|e| self.error(e.key, e.message))?;
                 Some(gust)
             }
@@ -245,7 +245,7 @@ impl Validator<'_> {
                 .try_into()
                 .map_err(|e| self.error(key.clone(), e.to_string().trim_end().to_string()))?;
             let command = signal.validate(self.file, &key).map_err(|e| match e {
-                CommandError::Invalid { key, message, .. } => self.error(key, message),
+                CommandError::Key(e) => self.error(e.key, e.message),
                 other => self.error(key.clone(), other.to_string()),
             })?;
             out.push((a, command));

@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::key_error::KeyError;
+
 /// The frequency sweep of a chirp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ChirpKind {
@@ -164,13 +166,9 @@ pub enum CommandError {
         line: usize,
         message: String,
     },
-    /// The same form as `InputError::Invalid`.
-    #[error("{}: `{key}`: {message}", file.display())]
-    Invalid {
-        file: PathBuf,
-        key: String,
-        message: String,
-    },
+    /// A key of the command's table (its path under the scenario).
+    #[error("{0}")]
+    Key(KeyError),
 }
 
 const CSV_ALLOWED: &str = "each row must be `time,value` with finite numbers and strictly \
@@ -309,11 +307,7 @@ impl CommandInput {
     /// errors name `key.name`. A CSV error is returned as [`CommandError::Csv`] naming the CSV
     /// file and line.
     pub fn validate(&self, file: &Path, key: &str) -> Result<Command, CommandError> {
-        let err = |name: &str, message: String| CommandError::Invalid {
-            file: file.to_path_buf(),
-            key: format!("{key}.{name}"),
-            message,
-        };
+        let err = |e: KeyError| CommandError::Key(e.under(key));
         super::kind_keys(
             "command",
             &[
@@ -329,14 +323,14 @@ impl CommandInput {
             &self.kind,
             &self.given_keys(),
         )
-        .map_err(|(k, m)| err(&k, m))?;
+        .map_err(err)?;
         if self.kind == "table" {
             return self.table(file, &err);
         }
-        self.analytic().map_err(|(k, m)| err(k, m))
+        self.analytic().map_err(err)
     }
 
-    fn analytic(&self) -> Result<Command, (&'static str, String)> {
+    fn analytic(&self) -> Result<Command, KeyError> {
         let amplitude = finite("amplitude", required("amplitude", self.amplitude)?)?;
         let start = finite("start", self.start.unwrap_or(0.0))?;
         Ok(match self.kind.as_str() {
@@ -359,12 +353,12 @@ impl CommandInput {
         })
     }
 
-    fn chirp(&self, amplitude: f64, start: f64) -> Result<Command, (&'static str, String)> {
+    fn chirp(&self, amplitude: f64, start: f64) -> Result<Command, KeyError> {
         let kind = match self.sweep.as_deref() {
             None | Some("linear") => ChirpKind::Linear,
             Some("logarithmic") => ChirpKind::Logarithmic,
             Some(other) => {
-                return Err((
+                return Err(KeyError::new(
                     "sweep",
                     format!("unknown sweep \"{other}\"; allowed: \"linear\", \"logarithmic\""),
                 ));
@@ -374,7 +368,10 @@ impl CommandInput {
         let f1 = non_negative("f1_hz", required("f1_hz", self.f1_hz)?)?;
         if kind == ChirpKind::Logarithmic && (f0 == 0.0 || f1 == 0.0) {
             let name = if f0 == 0.0 { "f0_hz" } else { "f1_hz" };
-            return Err((name, "must be > 0 for a logarithmic sweep".to_string()));
+            return Err(KeyError::new(
+                name,
+                "must be > 0 for a logarithmic sweep".to_string(),
+            ));
         }
         Ok(Command::Chirp {
             amplitude,
@@ -389,30 +386,27 @@ impl CommandInput {
     fn table(
         &self,
         scenario: &Path,
-        err: &dyn Fn(&str, String) -> CommandError,
+        err: &dyn Fn(KeyError) -> CommandError,
     ) -> Result<Command, CommandError> {
         match (&self.file, &self.times, &self.values) {
             (Some(csv), None, None) => {
                 let dir = scenario.parent().unwrap_or(Path::new(""));
                 let path = crate::files::resolve_inside(dir, &csv.to_string_lossy())
-                    .map_err(|m| err("file", m))?;
+                    .map_err(|m| err(KeyError::new("file", m)))?;
                 Command::from_csv(&path)
             }
-            (None, Some(times), Some(values)) => {
-                inline_table(times, values).map_err(|(k, m)| err(k, m))
-            }
-            _ => Err(err(
+            (None, Some(times), Some(values)) => inline_table(times, values).map_err(err),
+            _ => Err(err(KeyError::new(
                 "file",
-                "a table needs either `file` (a time,value CSV) or both `times` and `values`"
-                    .to_string(),
-            )),
+                "a table needs either `file` (a time,value CSV) or both `times` and `values`",
+            ))),
         }
     }
 }
 
-fn inline_table(times: &[f64], values: &[f64]) -> Result<Command, (&'static str, String)> {
+fn inline_table(times: &[f64], values: &[f64]) -> Result<Command, KeyError> {
     if times.len() != values.len() {
-        return Err((
+        return Err(KeyError::new(
             "values",
             format!(
                 "has {} entries but `times` has {}",
@@ -422,11 +416,15 @@ fn inline_table(times: &[f64], values: &[f64]) -> Result<Command, (&'static str,
         ));
     }
     if times.len() < 2 {
-        return Err(("times", "a table needs at least two rows".to_string()));
+        return Err(KeyError::new(
+            "times",
+            "a table needs at least two rows".to_string(),
+        ));
     }
     let mut seen: Vec<f64> = Vec::with_capacity(times.len());
     for (&t, &v) in times.iter().zip(values) {
-        check_row(&seen, t, v).map_err(|m| ("times", format!("{m}; {CSV_ALLOWED}")))?;
+        check_row(&seen, t, v)
+            .map_err(|m| KeyError::new("times", format!("{m}; {CSV_ALLOWED}")))?;
         seen.push(t);
     }
     Ok(Command::Table {
@@ -435,36 +433,36 @@ fn inline_table(times: &[f64], values: &[f64]) -> Result<Command, (&'static str,
     })
 }
 
-fn required(name: &'static str, v: Option<f64>) -> Result<f64, (&'static str, String)> {
-    v.ok_or((name, "required for this kind".to_string()))
+fn required(name: &'static str, v: Option<f64>) -> Result<f64, KeyError> {
+    v.ok_or(KeyError::new(name, "required for this kind".to_string()))
 }
 
-fn finite(name: &'static str, v: f64) -> Result<f64, (&'static str, String)> {
+fn finite(name: &'static str, v: f64) -> Result<f64, KeyError> {
     if v.is_finite() && v.abs() <= MAX_MAGNITUDE {
         Ok(v)
     } else {
-        Err((
+        Err(KeyError::new(
             name,
             format!("{v} must be finite, magnitude at most {MAX_MAGNITUDE:e}"),
         ))
     }
 }
 
-fn positive(name: &'static str, v: f64) -> Result<f64, (&'static str, String)> {
+fn positive(name: &'static str, v: f64) -> Result<f64, KeyError> {
     let v = finite(name, v)?;
     if v > 0.0 {
         Ok(v)
     } else {
-        Err((name, format!("{v} must be > 0")))
+        Err(KeyError::new(name, format!("{v} must be > 0")))
     }
 }
 
-fn non_negative(name: &'static str, v: f64) -> Result<f64, (&'static str, String)> {
+fn non_negative(name: &'static str, v: f64) -> Result<f64, KeyError> {
     let v = finite(name, v)?;
     if v >= 0.0 {
         Ok(v)
     } else {
-        Err((name, format!("{v} must be >= 0")))
+        Err(KeyError::new(name, format!("{v} must be >= 0")))
     }
 }
 

@@ -14,10 +14,10 @@
 //! dw/dt = U dw/ds and d²w/dt² = U² d²w/ds².
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::key_error::KeyError;
 use crate::sim::turbulence::{DEFAULT_DRYDEN_SCALE, DEFAULT_VON_KARMAN_SCALE};
 
 /// Shortest and longest gust gradient H of CS 25.341(a)(3), m (30 ft and 350 ft).
@@ -360,16 +360,6 @@ impl Gust {
     }
 }
 
-/// A gust input error, naming the file, the key and what is allowed (the same form as
-/// `InputError::Invalid`).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}: `{key}`: {message}", file.display())]
-pub struct GustError {
-    pub file: PathBuf,
-    pub key: String,
-    pub message: String,
-}
-
 /// The keys each kind accepts (besides `kind`).
 const KEYS_DISCRETE: &[&str] = &[
     "gradient",
@@ -413,15 +403,13 @@ impl GustInput {
         present.iter().filter(|p| p.1).map(|p| p.0).collect()
     }
 
-    /// Checks the keys and values and returns the gust. `file` and `key` (the table's path,
-    /// e.g. "gust") go into the error, which names the offending key as `key.name`.
     /// [`Self::validate`] for a scenario whose lengths are in units of `metre` metres
     /// ([`crate::units::UnitSystem::metre`]): the input is taken to SI, where the CS-25 rules
     /// and limits are written, and the gust comes back in the scenario's units (messages name
     /// the SI values).
-    pub fn validate_in(&self, file: &Path, key: &str, metre: f64) -> Result<Gust, GustError> {
+    pub fn validate_in(&self, key: &str, metre: f64) -> Result<Gust, KeyError> {
         if metre == 1.0 {
-            return self.validate(file, key);
+            return self.validate(key);
         }
         let si = |v: Option<f64>| v.map(|v| v * metre);
         let input = GustInput {
@@ -434,19 +422,12 @@ impl GustInput {
             scale: si(self.scale),
             ..self.clone()
         };
-        Ok(input.validate(file, key)?.scaled(1.0 / metre))
+        Ok(input.validate(key)?.scaled(1.0 / metre))
     }
 
-    pub fn validate(&self, file: &Path, key: &str) -> Result<Gust, GustError> {
-        let err = |name: &str, message: String| GustError {
-            file: file.to_path_buf(),
-            key: if name.is_empty() {
-                key.to_string()
-            } else {
-                format!("{key}.{name}")
-            },
-            message,
-        };
+    /// Checks the keys and values and returns the gust; `key` is the table's path (e.g.
+    /// "gust"), and an error names the offending key as `key.name`.
+    pub fn validate(&self, key: &str) -> Result<Gust, KeyError> {
         super::kind_keys(
             "gust",
             &[
@@ -458,27 +439,28 @@ impl GustInput {
             &self.kind,
             &self.given_keys(),
         )
-        .map_err(|(k, m)| err(&k, m))?;
+        .map_err(|e| e.under(key))?;
         match self.kind.as_str() {
-            "one_minus_cosine" => self.discrete().map_err(|(k, m)| err(k, m)),
-            "sharp_edged" => self.sharp().map_err(|(k, m)| err(k, m)),
-            _ => self.continuous().map_err(|(k, m)| err(k, m)),
+            "one_minus_cosine" => self.discrete(),
+            "sharp_edged" => self.sharp(),
+            _ => self.continuous(),
         }
+        .map_err(|e| e.under(key))
     }
 
-    fn discrete(&self) -> Result<Gust, (&'static str, String)> {
-        let gradient = self.gradient.ok_or((
+    fn discrete(&self) -> Result<Gust, KeyError> {
+        let gradient = self.gradient.ok_or(KeyError::new(
             "gradient",
             "required: the gust gradient H in m, 9..=107".to_string(),
         ))?;
         if !(MIN_GRADIENT..=MAX_GRADIENT).contains(&gradient) {
-            return Err((
+            return Err(KeyError::new(
                 "gradient",
                 format!("{gradient} m is outside [9, 107] m (CS 25.341(a)(3))"),
             ));
         }
         if let Some(unused) = self.amplitude.and(self.cs25_key()) {
-            return Err((
+            return Err(KeyError::new(
                 unused,
                 "only used to compute the CS-25 design gust velocity when `amplitude` is \
                  omitted; remove it or `amplitude`"
@@ -505,28 +487,34 @@ impl GustInput {
     }
 
     /// U_ds from CS 25.341(a) when `amplitude` is not given.
-    fn cs25_amplitude(&self, gradient: f64) -> Result<f64, (&'static str, String)> {
-        let altitude = self.altitude.ok_or((
+    fn cs25_amplitude(&self, gradient: f64) -> Result<f64, KeyError> {
+        let altitude = self.altitude.ok_or(KeyError::new(
             "altitude",
             "required when `amplitude` is omitted (the CS-25 design gust velocity needs the \
              altitude in m, 0..=18288)"
                 .to_string(),
         ))?;
         if !(0.0..=MAX_GUST_ALTITUDE).contains(&altitude) {
-            return Err(("altitude", format!("{altitude} m is outside [0, 18288] m")));
+            return Err(KeyError::new(
+                "altitude",
+                format!("{altitude} m is outside [0, 18288] m"),
+            ));
         }
         let f_g = self.alleviation(altitude)?;
         let sigma = self
             .density_ratio
             .unwrap_or_else(|| isa_density_ratio(altitude));
         if !(sigma > 0.0 && sigma <= 2.0) {
-            return Err(("density_ratio", format!("{sigma} must lie in (0, 2]")));
+            return Err(KeyError::new(
+                "density_ratio",
+                format!("{sigma} must lie in (0, 2]"),
+            ));
         }
-        design_gust_velocity(gradient, altitude, f_g, sigma).map_err(|m| ("", m))
+        design_gust_velocity(gradient, altitude, f_g, sigma).map_err(|m| KeyError::new("", m))
     }
 
     /// F_g from `alleviation_factor` or from the four weight/altitude keys.
-    fn alleviation(&self, altitude: f64) -> Result<f64, (&'static str, String)> {
+    fn alleviation(&self, altitude: f64) -> Result<f64, KeyError> {
         let weights = [
             self.max_landing_weight,
             self.max_takeoff_weight,
@@ -534,19 +522,22 @@ impl GustInput {
             self.max_operating_altitude,
         ];
         match (self.alleviation_factor, weights) {
-            (Some(_), w) if w.iter().any(Option::is_some) => Err((
+            (Some(_), w) if w.iter().any(Option::is_some) => Err(KeyError::new(
                 "alleviation_factor",
                 "give either `alleviation_factor` or the four keys max_landing_weight, \
                  max_takeoff_weight, max_zero_fuel_weight, max_operating_altitude, not both"
                     .to_string(),
             )),
             (Some(f), _) if f > 0.0 && f <= 1.0 => Ok(f),
-            (Some(f), _) => Err(("alleviation_factor", format!("{f} must lie in (0, 1]"))),
+            (Some(f), _) => Err(KeyError::new(
+                "alleviation_factor",
+                format!("{f} must lie in (0, 1]"),
+            )),
             (None, [Some(mlw), Some(mtow), Some(mzfw), Some(zmo)]) => {
-                check_alleviation_inputs(mlw, mtow, mzfw, zmo).map_err(|m| ("", m))?;
+                check_alleviation_inputs(mlw, mtow, mzfw, zmo).map_err(|m| KeyError::new("", m))?;
                 Ok(alleviation_factor_at(altitude, mlw, mtow, mzfw, zmo))
             }
-            (None, _) => Err((
+            (None, _) => Err(KeyError::new(
                 "alleviation_factor",
                 "required when `amplitude` is omitted: give `alleviation_factor` (F_g at the \
                  altitude, 0 < F_g <= 1) or all of max_landing_weight, max_takeoff_weight, \
@@ -556,14 +547,17 @@ impl GustInput {
         }
     }
 
-    fn sharp(&self) -> Result<Gust, (&'static str, String)> {
-        let amplitude = self.amplitude.ok_or((
+    fn sharp(&self) -> Result<Gust, KeyError> {
+        let amplitude = self.amplitude.ok_or(KeyError::new(
             "amplitude",
             "required for a sharp-edged gust (m/s TAS)".to_string(),
         ))?;
         let amplitude = check_speed("amplitude", amplitude)?;
         if let Some(l) = self.ramp.filter(|l| !(l.is_finite() && *l > 0.0)) {
-            return Err(("ramp", format!("{l} must be a positive length in m")));
+            return Err(KeyError::new(
+                "ramp",
+                format!("{l} must be a positive length in m"),
+            ));
         }
         Ok(Gust::SharpEdged(SharpEdged {
             amplitude,
@@ -571,14 +565,17 @@ impl GustInput {
         }))
     }
 
-    fn continuous(&self) -> Result<Gust, (&'static str, String)> {
-        let intensity = self.intensity.ok_or((
+    fn continuous(&self) -> Result<Gust, KeyError> {
+        let intensity = self.intensity.ok_or(KeyError::new(
             "intensity",
             "required: the rms gust velocity σ in m/s TAS".to_string(),
         ))?;
         let intensity = check_speed("intensity", intensity)?;
         if intensity < 0.0 {
-            return Err(("intensity", format!("{intensity} must not be negative")));
+            return Err(KeyError::new(
+                "intensity",
+                format!("{intensity} must not be negative"),
+            ));
         }
         let von_karman = self.kind == "von_karman";
         let default_scale = if von_karman {
@@ -588,7 +585,10 @@ impl GustInput {
         };
         let scale = self.scale.unwrap_or(default_scale);
         if !(scale.is_finite() && (1.0..=1e5).contains(&scale)) {
-            return Err(("scale", format!("{scale} m must lie in [1, 1e5] m")));
+            return Err(KeyError::new(
+                "scale",
+                format!("{scale} m must lie in [1, 1e5] m"),
+            ));
         }
         let seed = self.seed.unwrap_or(0);
         Ok(if von_karman {
@@ -607,11 +607,11 @@ impl GustInput {
     }
 }
 
-fn check_speed(name: &'static str, v: f64) -> Result<f64, (&'static str, String)> {
+fn check_speed(name: &'static str, v: f64) -> Result<f64, KeyError> {
     if v.is_finite() && v.abs() <= MAX_GUST_SPEED {
         Ok(v)
     } else {
-        Err((
+        Err(KeyError::new(
             name,
             format!("{v} must be finite with magnitude at most {MAX_GUST_SPEED} m/s"),
         ))

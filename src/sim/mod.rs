@@ -7,6 +7,8 @@ pub mod integrate;
 pub mod simulate;
 pub mod turbulence;
 
+use crate::key_error::KeyError;
+
 /// The keys of a `kind`-selected input table (`[gust]`, `[[command]]`): `kinds` lists each
 /// kind with the keys it uses. Gives those keys, or the offending key (`"kind"` for an unknown
 /// kind) and the message saying what is allowed.
@@ -15,11 +17,11 @@ pub(crate) fn kind_keys<'a>(
     kinds: &[(&str, &'a [&'a str])],
     kind: &str,
     given: &[&str],
-) -> Result<&'a [&'a str], (String, String)> {
+) -> Result<&'a [&'a str], KeyError> {
     let Some((_, allowed)) = kinds.iter().find(|(k, _)| *k == kind) else {
         let names: Vec<String> = kinds.iter().map(|(k, _)| format!("\"{k}\"")).collect();
-        return Err((
-            "kind".into(),
+        return Err(KeyError::new(
+            "kind",
             format!(
                 "unknown {what} kind \"{kind}\"; allowed: {}",
                 names.join(", ")
@@ -27,8 +29,8 @@ pub(crate) fn kind_keys<'a>(
         ));
     };
     match given.iter().find(|k| !allowed.contains(k)) {
-        Some(extra) => Err((
-            extra.to_string(),
+        Some(extra) => Err(KeyError::new(
+            *extra,
             format!(
                 "not used by kind \"{kind}\"; its keys are: {}",
                 allowed.join(", ")
@@ -40,7 +42,7 @@ pub(crate) fn kind_keys<'a>(
 
 #[cfg(test)]
 mod tests {
-    use super::kind_keys;
+    use super::{KeyError, kind_keys};
 
     const KINDS: &[(&str, &[&str])] = &[("step", &["amplitude", "start"]), ("table", &["file"])];
 
@@ -52,15 +54,15 @@ mod tests {
         );
         assert_eq!(
             kind_keys("command", KINDS, "ramp", &[]),
-            Err((
-                "kind".to_string(),
+            Err(KeyError::new(
+                "kind",
                 "unknown command kind \"ramp\"; allowed: \"step\", \"table\"".to_string()
             ))
         );
         assert_eq!(
             kind_keys("command", KINDS, "table", &["file", "start"]),
-            Err((
-                "start".to_string(),
+            Err(KeyError::new(
+                "start",
                 "not used by kind \"table\"; its keys are: file".to_string()
             ))
         );

@@ -45,8 +45,9 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Deserialize;
 
-use super::{InputError, ModeShape, PointOutput, StructuralModel, parse_table, sampled_shape};
+use super::{ModeShape, PointOutput, StructuralModel, parse_table, sampled_shape};
 use crate::geometry::{Mesh, SurfaceSpec};
+use crate::key_error::KeyError;
 use crate::numerics::generalized_eigen;
 
 /// Largest number of beam elements accepted.
@@ -395,10 +396,10 @@ pub struct BeamSetup {
 
 impl BeamInput {
     /// Checks the table against the surfaces (lengths over `b`, as in [`SurfaceSpec`]).
-    pub fn setup(&self, surfaces: &[SurfaceSpec], b: f64) -> Result<BeamSetup, InputError> {
+    pub fn setup(&self, surfaces: &[SurfaceSpec], b: f64) -> Result<BeamSetup, KeyError> {
         let Some(index) = surfaces.iter().position(|s| s.name == self.surface) else {
             let known: Vec<_> = surfaces.iter().map(|s| s.name.as_str()).collect();
-            return Err(InputError::new(
+            return Err(KeyError::new(
                 "structure.surface",
                 format!(
                     "unknown surface `{}`; defined: {}",
@@ -421,7 +422,7 @@ impl BeamInput {
                 inertia.at(eta) + mass.at(eta) * cg_offset.at(eta).powi(2)
             }),
             other => {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     "structure.inertia_axis",
                     format!("unknown axis `{other}`; allowed: \"cg\", \"elastic_axis\""),
                 ));
@@ -450,16 +451,16 @@ impl BeamInput {
     }
 
     /// Builds the beam, solves its modes and carries them to the mesh (lengths over `b`).
-    pub fn model(&self, mesh: &Mesh, b: f64) -> Result<StructuralModel, InputError> {
+    pub fn model(&self, mesh: &Mesh, b: f64) -> Result<StructuralModel, KeyError> {
         let setup = self.setup(&mesh.surfaces, b)?;
         let modes = setup
             .beam
             .modes(setup.n_modes)
-            .map_err(|m| InputError::new("structure.n_modes", m))?;
+            .map_err(|m| KeyError::new("structure.n_modes", m))?;
         Ok(modes.structural_model(mesh, b, setup.surface, setup.damping_ratio))
     }
 
-    fn stations(&self) -> Result<Option<Vec<f64>>, InputError> {
+    fn stations(&self) -> Result<Option<Vec<f64>>, KeyError> {
         let Some(s) = &self.stations else {
             return Ok(None);
         };
@@ -471,7 +472,7 @@ impl BeamInput {
         if ok {
             Ok(Some(s.clone()))
         } else {
-            Err(InputError::new(
+            Err(KeyError::new(
                 "structure.stations",
                 format!(
                     "must be increasing span fractions from 0 to 1, e.g. [0.0, 0.5, 1.0]; got {s:?}"
@@ -486,7 +487,7 @@ impl BeamInput {
         &self,
         spec: &SurfaceSpec,
         b: f64,
-    ) -> Result<([f64; 2], [f64; 2], Box<dyn Fn(f64) -> f64>), InputError> {
+    ) -> Result<([f64; 2], [f64; 2], Box<dyn Fn(f64) -> f64>), KeyError> {
         let (y0, y1) = (spec.span_y(0.0) * b, spec.span_y(1.0) * b);
         let x_at: Box<dyn Fn(f64) -> f64> =
             match (self.elastic_axis_chord_fraction, self.elastic_axis_x) {
@@ -498,20 +499,20 @@ impl BeamInput {
                     })
                 }
                 (Some(f), None) => {
-                    return Err(InputError::new(
+                    return Err(KeyError::new(
                         "structure.elastic_axis_chord_fraction",
                         format!("must be a chord fraction from 0 to 1, got {f}"),
                     ));
                 }
                 (None, Some(x)) if x.is_finite() => Box::new(move |_| x),
                 (None, Some(x)) => {
-                    return Err(InputError::new(
+                    return Err(KeyError::new(
                         "structure.elastic_axis_x",
                         format!("must be finite, got {x}"),
                     ));
                 }
                 _ => {
-                    return Err(InputError::new(
+                    return Err(KeyError::new(
                         "structure.elastic_axis_chord_fraction",
                         "give exactly one of elastic_axis_chord_fraction or elastic_axis_x",
                     ));
@@ -530,12 +531,12 @@ impl BeamInput {
         ea_at: &dyn Fn(f64) -> f64,
         root: [f64; 2],
         tip: [f64; 2],
-    ) -> Result<Profile, InputError> {
+    ) -> Result<Profile, KeyError> {
         let (key, given, fraction) = match (&self.cg_chord_fraction, &self.cg_x) {
             (Some(f), None) => ("structure.cg_chord_fraction", f, true),
             (None, Some(x)) => ("structure.cg_x", x, false),
             _ => {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     "structure.cg_chord_fraction",
                     "give exactly one of cg_chord_fraction or cg_x",
                 ));
@@ -557,22 +558,22 @@ impl BeamInput {
         }))
     }
 
-    fn n_elements(&self) -> Result<usize, InputError> {
+    fn n_elements(&self) -> Result<usize, KeyError> {
         match self.n_elements.unwrap_or(20) {
             n if (1..=MAX_BEAM_ELEMENTS as i64).contains(&n) => Ok(n as usize),
-            n => Err(InputError::new(
+            n => Err(KeyError::new(
                 "structure.n_elements",
                 format!("must be an integer from 1 to {MAX_BEAM_ELEMENTS}, got {n}"),
             )),
         }
     }
 
-    fn n_modes(&self, n_elements: usize) -> Result<usize, InputError> {
+    fn n_modes(&self, n_elements: usize) -> Result<usize, KeyError> {
         let most = 3 * n_elements as i64;
         if (1..=most).contains(&self.n_modes) {
             Ok(self.n_modes as usize)
         } else {
-            Err(InputError::new(
+            Err(KeyError::new(
                 "structure.n_modes",
                 format!(
                     "must be an integer from 1 to {most} (3 per beam element), got {}",
@@ -582,10 +583,10 @@ impl BeamInput {
         }
     }
 
-    fn damping_ratio(&self) -> Result<f64, InputError> {
+    fn damping_ratio(&self) -> Result<f64, KeyError> {
         match self.damping_ratio.unwrap_or(0.0) {
             z if z.is_finite() && (0.0..1.0).contains(&z) => Ok(z),
-            z => Err(InputError::new(
+            z => Err(KeyError::new(
                 "structure.damping_ratio",
                 format!("must be in [0, 1), got {z}"),
             )),
@@ -600,12 +601,12 @@ fn check_inertia(
     mass: &Profile,
     inertia_ea: &Profile,
     cg_offset: &Profile,
-) -> Result<(), InputError> {
+) -> Result<(), KeyError> {
     let at = stations.clone().unwrap_or_else(|| vec![0.0, 1.0]);
     for eta in at {
         let (m, i, e) = (mass.at(eta), inertia_ea.at(eta), cg_offset.at(eta));
         if i <= m * e * e {
-            return Err(InputError::new(
+            return Err(KeyError::new(
                 "structure.torsional_inertia",
                 format!(
                     "at span fraction {eta}: the inertia about the elastic axis ({i} kg m) must \
@@ -632,14 +633,14 @@ fn profile(
     p: &PropertyInput,
     stations: &Option<Vec<f64>>,
     positive: bool,
-) -> Result<Profile, InputError> {
+) -> Result<Profile, KeyError> {
     let out = match (p, stations) {
         (PropertyInput::Uniform(v), _) => Profile::uniform(*v),
         (PropertyInput::Table(v), Some(s)) if v.len() == s.len() => {
             Profile::table(s.clone(), v.clone())
         }
         (PropertyInput::Table(v), Some(s)) => {
-            return Err(InputError::new(
+            return Err(KeyError::new(
                 key,
                 format!(
                     "{} values, but `structure.stations` has {}; give one per station or one number",
@@ -649,7 +650,7 @@ fn profile(
             ));
         }
         (PropertyInput::Table(_), None) => {
-            return Err(InputError::new(
+            return Err(KeyError::new(
                 key,
                 "a list needs `structure.stations` (span fractions); or give one number",
             ));
@@ -658,14 +659,14 @@ fn profile(
     for &v in &out.values {
         if !v.is_finite() || (positive && v <= 0.0) {
             let need = if positive { "> 0" } else { "finite" };
-            return Err(InputError::new(key, format!("must be {need}, got {v}")));
+            return Err(KeyError::new(key, format!("must be {need}, got {v}")));
         }
     }
     Ok(out)
 }
 
 /// The model of a `[structure] kind = "beam"` table (b in the length unit, mesh lengths over b).
-pub fn build(input: &toml::Value, mesh: &Mesh, b: f64) -> Result<StructuralModel, InputError> {
+pub fn build(input: &toml::Value, mesh: &Mesh, b: f64) -> Result<StructuralModel, KeyError> {
     let beam: BeamInput = parse_table(input)?;
     beam.model(mesh, b)
 }

@@ -27,7 +27,7 @@
 //! (no inertial coupling with the structure).
 //!
 //! Each kind is one submodule with a `build(&toml::Value, &Mesh, b) -> Result<StructuralModel,
-//! InputError>` (lengths of the mesh are over b; b in m). [`build`] dispatches on `kind`.
+//! KeyError>` (lengths of the mesh are over b; b in m). [`build`] dispatches on `kind`.
 
 pub mod beam;
 pub mod modal;
@@ -38,6 +38,7 @@ use nalgebra::DMatrix;
 
 use crate::aero::ModeKind;
 use crate::geometry::Mesh;
+use crate::key_error::KeyError;
 
 /// The vertical displacement shape (m per unit coordinate, positive up) of one coordinate.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +87,7 @@ impl StructuralModel {
     /// A structure must be stable on its own: M positive definite, K and C positive
     /// semidefinite (a negative eigenvalue of K is a divergent structure, of C a negative
     /// damper), all symmetric. Eigenvalues are compared with 1e-9 of the largest.
-    pub fn check_stable(&self) -> Result<(), InputError> {
+    pub fn check_stable(&self) -> Result<(), KeyError> {
         let symmetric_eigenvalues = |m: &DMatrix<f64>| -> Option<Vec<f64>> {
             let asymmetry = (m - m.transpose()).amax();
             if !m.iter().all(|v| v.is_finite()) || asymmetry > 1e-9 * m.amax().max(1e-300) {
@@ -100,7 +101,7 @@ impl StructuralModel {
             ("structure.damping", &self.damping, false),
         ] {
             let Some(values) = symmetric_eigenvalues(matrix) else {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     key,
                     "the matrix must be finite and symmetric",
                 ));
@@ -118,7 +119,7 @@ impl StructuralModel {
                 } else {
                     "positive semidefinite (a stable structure)"
                 };
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     key,
                     format!(
                         "must be {need}; its lowest eigenvalue is {lowest:e} (largest magnitude {scale:e})"
@@ -138,22 +139,6 @@ impl StructuralModel {
     }
 }
 
-/// A bad `[structure]` entry: the key (under `structure.`) and what is allowed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct InputError {
-    pub key: String,
-    pub message: String,
-}
-
-impl InputError {
-    pub fn new(key: impl Into<String>, message: impl Into<String>) -> InputError {
-        InputError {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-}
-
 /// The structure kinds known; each has a submodule.
 pub const KINDS: [&str; 3] = ["section", "beam", "modal"];
 
@@ -165,17 +150,17 @@ pub fn build(
     b: f64,
     scenario_dir: &std::path::Path,
     units: crate::units::UnitSystem,
-) -> Result<StructuralModel, InputError> {
+) -> Result<StructuralModel, KeyError> {
     let kind = input.get("kind").and_then(toml::Value::as_str);
     let model = match kind {
         Some("section") => section::build(input, units),
         Some("beam") => beam::build(input, mesh, b),
         Some("modal") => modal::build(input, mesh, b, scenario_dir),
-        Some(other) => Err(InputError::new(
+        Some(other) => Err(KeyError::new(
             "structure.kind",
             format!("unknown kind `{other}`; allowed: {}", KINDS.join(", ")),
         )),
-        None => Err(InputError::new(
+        None => Err(KeyError::new(
             "structure.kind",
             format!(
                 "missing: give the structure kind; allowed: {}",
@@ -189,7 +174,7 @@ pub fn build(
 
 /// Deserializes a `[structure]` table into a kind's input struct (serde, unknown keys
 /// rejected), naming `structure.<key>` in the error.
-pub fn parse_table<T: serde::de::DeserializeOwned>(input: &toml::Value) -> Result<T, InputError> {
+pub fn parse_table<T: serde::de::DeserializeOwned>(input: &toml::Value) -> Result<T, KeyError> {
     input.clone().try_into::<T>().map_err(|e| {
         let message = e.to_string().trim_end().to_string();
         // serde's messages name the field in backquotes: "missing field `mass`".
@@ -198,7 +183,7 @@ pub fn parse_table<T: serde::de::DeserializeOwned>(input: &toml::Value) -> Resul
             .nth(1)
             .map(|f| format!("structure.{f}"))
             .unwrap_or_else(|| "structure".to_string());
-        InputError::new(field, message)
+        KeyError::new(field, message)
     })
 }
 

@@ -49,8 +49,9 @@ use nalgebra::DMatrix;
 use serde::Deserialize;
 
 use super::spline::{PlateSpline, SplineError};
-use super::{InputError, StructuralModel, parse_table, sampled_shape};
+use super::{StructuralModel, parse_table, sampled_shape};
 use crate::geometry::Mesh;
+use crate::key_error::KeyError;
 
 /// Largest number of modes accepted from a file.
 pub const MAX_MODES: usize = 500;
@@ -60,7 +61,7 @@ pub const MAX_POINTS: usize = 2000;
 // ---- Errors --------------------------------------------------------------------------------
 
 /// A problem in a mode-shape file, with the line (1-based) and field where known. It reaches
-/// the scenario as an [`InputError`] on `structure.file` whose message is this text.
+/// the scenario as an [`KeyError`] on `structure.file` whose message is this text.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}: {}{}{}", file.display(), line.map(|l| format!("line {l}: ")).unwrap_or_default(), field.as_ref().map(|f| format!("`{f}`: ")).unwrap_or_default(), message)]
 pub struct ModeFileError {
@@ -70,9 +71,9 @@ pub struct ModeFileError {
     pub message: String,
 }
 
-impl From<ModeFileError> for InputError {
-    fn from(e: ModeFileError) -> InputError {
-        InputError::new("structure.file", e.to_string())
+impl From<ModeFileError> for KeyError {
+    fn from(e: ModeFileError) -> KeyError {
+        KeyError::new("structure.file", e.to_string())
     }
 }
 
@@ -120,7 +121,7 @@ pub fn build(
     mesh: &Mesh,
     b: f64,
     scenario_dir: &Path,
-) -> Result<StructuralModel, InputError> {
+) -> Result<StructuralModel, KeyError> {
     let m: ModalInput = parse_table(input)?;
     m.model(mesh, b, scenario_dir)
 }
@@ -133,9 +134,9 @@ impl ModalInput {
         mesh: &Mesh,
         b: f64,
         scenario_dir: &Path,
-    ) -> Result<StructuralModel, InputError> {
+    ) -> Result<StructuralModel, KeyError> {
         let path = crate::files::resolve_inside(scenario_dir, &self.file)
-            .map_err(|m| InputError::new("structure.file", m))?;
+            .map_err(|m| KeyError::new("structure.file", m))?;
         let table = read_mode_table(&path)?;
         let picked = self.pick_modes(&table)?;
         let n = picked.len();
@@ -144,10 +145,7 @@ impl ModalInput {
             None => DMatrix::identity(n, n),
         };
         if mass.clone().cholesky().is_none() {
-            return Err(InputError::new(
-                "structure.mass",
-                "must be positive definite",
-            ));
+            return Err(KeyError::new("structure.mass", "must be positive definite"));
         }
         let stiffness = matrix("structure.stiffness", &self.stiffness, n)?;
         let damping = match &self.damping {
@@ -184,17 +182,17 @@ impl ModalInput {
         })
     }
 
-    fn pick_modes(&self, table: &ModeTable) -> Result<Vec<usize>, InputError> {
+    fn pick_modes(&self, table: &ModeTable) -> Result<Vec<usize>, KeyError> {
         let Some(wanted) = &self.modes else {
             return Ok((0..table.names.len()).collect());
         };
         if wanted.is_empty() {
-            return Err(InputError::new("structure.modes", "name at least one mode"));
+            return Err(KeyError::new("structure.modes", "name at least one mode"));
         }
         let mut picked = Vec::new();
         for name in wanted {
             let Some(i) = table.names.iter().position(|n| n == name) else {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     "structure.modes",
                     format!(
                         "mode `{name}` is not in the file; it has: {}",
@@ -203,7 +201,7 @@ impl ModalInput {
                 ));
             };
             if picked.contains(&i) {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     "structure.modes",
                     format!("mode `{name}` is listed twice"),
                 ));
@@ -213,7 +211,7 @@ impl ModalInput {
         Ok(picked)
     }
 
-    fn surface_indices(&self, mesh: &Mesh) -> Result<Vec<usize>, InputError> {
+    fn surface_indices(&self, mesh: &Mesh) -> Result<Vec<usize>, KeyError> {
         let Some(names) = &self.surfaces else {
             return Ok((0..mesh.surfaces.len()).collect());
         };
@@ -225,7 +223,7 @@ impl ModalInput {
                     .position(|s| &s.name == name)
                     .ok_or_else(|| {
                         let known: Vec<_> = mesh.surfaces.iter().map(|s| s.name.as_str()).collect();
-                        InputError::new(
+                        KeyError::new(
                             "structure.surfaces",
                             format!("unknown surface `{name}`; defined: {}", known.join(", ")),
                         )
@@ -236,11 +234,11 @@ impl ModalInput {
 }
 
 /// An n x n symmetric matrix from its diagonal or full form, finite.
-fn matrix(key: &str, m: &MatrixInput, n: usize) -> Result<DMatrix<f64>, InputError> {
+fn matrix(key: &str, m: &MatrixInput, n: usize) -> Result<DMatrix<f64>, KeyError> {
     let out = match m {
         MatrixInput::Diagonal(d) => {
             if d.len() != n {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     key,
                     format!(
                         "needs {n} values (one per mode) or an {n} x {n} matrix, got {}",
@@ -252,7 +250,7 @@ fn matrix(key: &str, m: &MatrixInput, n: usize) -> Result<DMatrix<f64>, InputErr
         }
         MatrixInput::Full(rows) => {
             if rows.len() != n || rows.iter().any(|r| r.len() != n) {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     key,
                     format!("must be {n} x {n} (one row and column per mode)"),
                 ));
@@ -261,11 +259,11 @@ fn matrix(key: &str, m: &MatrixInput, n: usize) -> Result<DMatrix<f64>, InputErr
         }
     };
     if out.iter().any(|v| !v.is_finite()) {
-        return Err(InputError::new(key, "every entry must be a finite number"));
+        return Err(KeyError::new(key, "every entry must be a finite number"));
     }
     let asym = (&out - out.transpose()).amax();
     if asym > 1e-9 * out.amax().max(f64::MIN_POSITIVE) {
-        return Err(InputError::new(key, "must be symmetric"));
+        return Err(KeyError::new(key, "must be symmetric"));
     }
     Ok(out)
 }

@@ -23,7 +23,8 @@
 use nalgebra::DMatrix;
 use serde::Deserialize;
 
-use super::{InputError, ModeShape, PointOutput, StructuralModel, parse_table};
+use super::{ModeShape, PointOutput, StructuralModel, parse_table};
+use crate::key_error::KeyError;
 use crate::units::UnitSystem;
 
 #[derive(Debug, Deserialize)]
@@ -44,33 +45,33 @@ struct SectionInput {
     pitch_damping_ratio: f64,
 }
 
-fn positive(key: &str, value: f64, unit: &str) -> Result<f64, InputError> {
+fn positive(key: &str, value: f64, unit: &str) -> Result<f64, KeyError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(InputError::new(
+        Err(KeyError::new(
             format!("structure.{key}"),
             format!("must be a finite number > 0 ({unit}), got {value}"),
         ))
     }
 }
 
-fn ratio(key: &str, value: f64) -> Result<f64, InputError> {
+fn ratio(key: &str, value: f64) -> Result<f64, KeyError> {
     if value.is_finite() && (0.0..1.0).contains(&value) {
         Ok(value)
     } else {
-        Err(InputError::new(
+        Err(KeyError::new(
             format!("structure.{key}"),
             format!("must be in [0, 1) (a fraction of critical damping), got {value}"),
         ))
     }
 }
 
-fn finite(key: &str, value: f64) -> Result<f64, InputError> {
+fn finite(key: &str, value: f64) -> Result<f64, KeyError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(InputError::new(
+        Err(KeyError::new(
             format!("structure.{key}"),
             format!("must be a finite number, got {value}"),
         ))
@@ -99,7 +100,7 @@ pub struct Section {
 
 /// The section's model from its `[structure]` table, in the scenario's `units` (the mesh is
 /// not needed: the shapes are rigid).
-pub fn build(input: &toml::Value, units: UnitSystem) -> Result<StructuralModel, InputError> {
+pub fn build(input: &toml::Value, units: UnitSystem) -> Result<StructuralModel, KeyError> {
     let s: SectionInput = parse_table(input)?;
     Section {
         mass: s.mass,
@@ -117,7 +118,7 @@ pub fn build(input: &toml::Value, units: UnitSystem) -> Result<StructuralModel, 
 
 impl Section {
     /// Checks the settings (errors name `structure.<key>`) and builds the model.
-    pub fn model(&self, units: UnitSystem) -> Result<StructuralModel, InputError> {
+    pub fn model(&self, units: UnitSystem) -> Result<StructuralModel, KeyError> {
         let s = self;
         let (mass_unit, length) = (units.mass(), units.length());
         let m = positive("mass", s.mass, mass_unit)?;
@@ -129,7 +130,7 @@ impl Section {
         let x_ea = finite("elastic_axis_x", s.elastic_axis_x)?;
         let static_moment = match (s.cg_x, s.static_moment) {
             (Some(_), Some(_)) => {
-                return Err(InputError::new(
+                return Err(KeyError::new(
                     "structure.static_moment",
                     "give either cg_x or static_moment, not both",
                 ));
@@ -139,7 +140,7 @@ impl Section {
             (None, None) => 0.0,
         };
         if m * inertia - static_moment * static_moment <= 0.0 {
-            return Err(InputError::new(
+            return Err(KeyError::new(
                 "structure.inertia",
                 format!(
                     "the mass matrix is not positive definite: I_α = {inertia} {mass_unit} {length}^2 \

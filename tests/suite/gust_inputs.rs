@@ -93,9 +93,7 @@ fn cs25_alleviation_factor_hand_numbers() {
 
 fn gust_from_toml(text: &str) -> Result<Gust, String> {
     let input: GustInput = toml::from_str(text).map_err(|e| e.to_string())?;
-    input
-        .validate(Path::new("case.toml"), "gust")
-        .map_err(|e| e.to_string())
+    input.validate("gust").map_err(|e| e.to_string())
 }
 
 #[test]
@@ -176,10 +174,8 @@ fn gust_input_errors_name_the_key() {
     ];
     for (text, key) in cases {
         let e = gust_from_toml(text).unwrap_err();
-        assert!(
-            e.starts_with("case.toml: `") && e.contains(key),
-            "{text}: {e}"
-        );
+        // The table's own error names the key; the scenario parser adds the file.
+        assert!(e.starts_with(&format!("`{key}`: ")), "{text}: {e}");
     }
     let e = gust_from_toml("kind = \"dryden\"\nintensity = 1.0\nsigma = 2.0").unwrap_err();
     assert!(e.contains("sigma"), "{e}");
@@ -569,10 +565,8 @@ fn command_input_errors_name_the_key() {
     ];
     for (text, key) in cases {
         let e = command_from_toml(text, here).unwrap_err();
-        assert!(
-            e.starts_with("case.toml: `") && e.contains(key),
-            "{text}: {e}"
-        );
+        // The table's own error names the key; the scenario parser adds the file.
+        assert!(e.starts_with(&format!("`{key}`: ")), "{text}: {e}");
     }
     let e = command_from_toml("kind = \"step\"\namplitud = 1.0", here).unwrap_err();
     assert!(e.contains("amplitud"), "{e}");

@@ -5,10 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use doublet::geometry::{Mesh, SurfaceSpec, uniform_divisions};
+use doublet::key_error::KeyError;
+use doublet::structure::ModeShape;
 use doublet::structure::beam::{Beam, Profile};
 use doublet::structure::modal::{self, parse_csv, read_mode_table};
 use doublet::structure::spline::{PlateSpline, SplineError};
-use doublet::structure::{InputError, ModeShape};
 
 /// Deterministic scattered points in [0, 2] x [0, 6] (a linear congruential generator).
 fn scattered(n: usize, seed: u64) -> Vec<[f64; 2]> {
@@ -320,7 +321,7 @@ fn beam_modes_through_a_mode_file_match_the_beam() {
 // ---- Errors: file, line or field, and what is allowed; never a panic --------------------------
 
 /// Writes `text` as `name` in a scratch folder and builds a modal model from it.
-fn file_error(test: &str, name: &str, text: &str) -> InputError {
+fn file_error(test: &str, name: &str, text: &str) -> KeyError {
     let dir = scratch(test);
     std::fs::write(dir.join(name), text).unwrap();
     let t = table(&format!(
