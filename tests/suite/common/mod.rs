@@ -1,9 +1,11 @@
 //! Reference functions shared by the validation tests (each test file includes what it uses).
 #![allow(dead_code)]
 
+pub mod cases;
 pub mod external;
 pub mod files;
 
+pub use cases::Case;
 pub use files::{read_csv, read_json, temp_dir};
 
 use std::f64::consts::PI;
