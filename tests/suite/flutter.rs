@@ -11,63 +11,50 @@ use doublet::scenario;
 use num_complex::Complex64;
 
 use crate::common;
-use crate::common::Edit;
+use crate::common::Case;
 
-/// The BACT-like section of scenarios/bact_section_gust.toml, cg moved aft to 0.26 m (28 %
-/// of the chord behind the elastic axis at mid-chord), no structural damping, a coarse mesh
-/// and dense k samples below 0.6 (flutter at k ≈ 0.06): it flutters in pitch near 103 m/s.
-const SECTION: &str = r#"
-name = "section_flutter"
-[reference]
-semichord = 0.2032
-[flow]
-mach = 0.3
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 0.4064
-tip_le = [0.0, 0.8128]
-tip_chord = 0.4064
-nchord = 4
-nspan = 8
-mirror = true
-[aero]
-k = [0.0]
-moment_axis_x = 0.2032
-[rfa]
-k = [0.0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.13, 0.16, 0.2, 0.3, 0.4, 0.6]
-n_lags = 4
-[structure]
-kind = "section"
-mass = 88.0
-inertia = 3.8
-elastic_axis_x = 0.2032
-cg_x = 0.26
-plunge_frequency = 3.33
-pitch_frequency = 5.20
-plunge_damping_ratio = 0.0
-pitch_damping_ratio = 0.0
-[flight]
-airspeed = 50.0
-density = 0.909
-[simulation]
-duration = 0.1
-time_step = 0.001
-"#;
-
-const FLUTTER: &str = "[flutter]\nairspeed_range = [20.0, 300.0]\nn_airspeeds = 29\n";
-
-fn parse(text: &str) -> Result<scenario::Scenario, scenario::ScenarioError> {
-    scenario::parse(text, Path::new("section_flutter.toml"))
+/// The BACT-like section ([`Case::bact_section`]: 4 x 8 elements per half wing) without the
+/// flap, actuator and gust, cg moved aft to 0.26 m (28 % of the chord behind the elastic axis
+/// at mid-chord), no structural damping, dense k samples below 0.6 (flutter at k ≈ 0.06) and
+/// a short run at 50 m/s: it flutters in pitch near 103 m/s.
+fn section() -> Case {
+    Case::bact_section()
+        .named("section_flutter")
+        .set("name", "section_flutter")
+        .remove("control_surface")
+        .remove("actuator")
+        .remove("gust")
+        .set(
+            "rfa.k",
+            vec![
+                0.0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.13, 0.16, 0.2, 0.3, 0.4, 0.6,
+            ],
+        )
+        .set("structure.cg_x", 0.26)
+        .set("structure.plunge_damping_ratio", 0.0)
+        .set("structure.pitch_damping_ratio", 0.0)
+        .set("flight.airspeed", 50.0)
+        .remove("flight.altitude")
+        .set("simulation.duration", 0.1)
+        .set("simulation.time_step", 0.001)
+        .remove("simulation.gust_start_time")
 }
 
-fn section() -> scenario::Scenario {
-    parse(&format!("{SECTION}{FLUTTER}")).unwrap()
+/// The `[flutter]` table of the tests.
+const FLUTTER: &str = "airspeed_range = [20.0, 300.0]\nn_airspeeds = 29";
+
+fn parse(case: &Case) -> Result<scenario::Scenario, scenario::ScenarioError> {
+    scenario::parse(&case.text(), Path::new("section_flutter.toml"))
+}
+
+/// [`section`] with its `[flutter]` table, parsed.
+fn flutter_section() -> scenario::Scenario {
+    parse(&section().add_table("flutter", FLUTTER)).unwrap()
 }
 
 #[test]
 fn eigen_and_pk_agree_on_the_flutter_point() {
-    let s = section();
+    let s = flutter_section();
     let r = common::flutter(&s, None).unwrap();
     let e = r
         .eigen
@@ -132,7 +119,7 @@ fn eigen_and_pk_agree_on_the_flutter_point() {
 
 #[test]
 fn low_airspeed_tends_to_the_in_vacuo_structure() {
-    let s = section();
+    let s = flutter_section();
     let settings = flutter::FlutterSettings {
         airspeeds: vec![0.5, 1.0],
         method: flutter::Method::Both,
@@ -161,7 +148,7 @@ fn low_airspeed_tends_to_the_in_vacuo_structure() {
 
 #[test]
 fn pk_root_solves_the_flutter_determinant() {
-    let s = section();
+    let s = flutter_section();
     let plant = s.plant.as_ref().unwrap();
     let table = gaf::sweep(&s.model, &s.rfa.k_samples(), false);
     let model = PkModel::new(
@@ -200,66 +187,54 @@ fn pk_root_solves_the_flutter_determinant() {
 #[test]
 fn bad_flutter_input_is_refused() {
     let cases = [
+        ("airspeeds = []", "flutter.airspeeds", "at least 2"),
+        ("airspeeds = [-10.0, 20.0]", "flutter.airspeeds", "> 0"),
+        ("airspeeds = [30.0, 20.0]", "flutter.airspeeds", "increase"),
         (
-            "[flutter]\nairspeeds = []\n",
-            "flutter.airspeeds",
-            "at least 2",
-        ),
-        (
-            "[flutter]\nairspeeds = [-10.0, 20.0]\n",
-            "flutter.airspeeds",
-            "> 0",
-        ),
-        (
-            "[flutter]\nairspeeds = [30.0, 20.0]\n",
-            "flutter.airspeeds",
-            "increase",
-        ),
-        (
-            "[flutter]\nairspeed_range = [50.0, 10.0]\n",
+            "airspeed_range = [50.0, 10.0]",
             "flutter.airspeed_range",
             "hi > lo",
         ),
         (
-            "[flutter]\nairspeed_range = [10.0, 50.0]\nn_airspeeds = 1\n",
+            "airspeed_range = [10.0, 50.0]\nn_airspeeds = 1",
             "flutter.n_airspeeds",
             "from 2",
         ),
         (
-            "[flutter]\nairspeeds = [10.0, 20.0]\nmethod = \"fast\"\n",
+            "airspeeds = [10.0, 20.0]\nmethod = \"fast\"",
             "flutter.method",
             "allowed",
         ),
         (
-            "[flutter]\nairspeeds = [10.0, 20.0]\nk = [0.1]\n",
+            "airspeeds = [10.0, 20.0]\nk = [0.1]",
             "flutter.k",
             "at least 2",
         ),
-        ("[flutter]\n", "flutter.airspeeds", "missing"),
+        ("", "flutter.airspeeds", "missing"),
     ];
     for (table, key, words) in cases {
-        let e = parse(&format!("{SECTION}{table}")).unwrap_err().to_string();
+        let e = parse(&section().add_table("flutter", table))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("section_flutter.toml"), "{e}");
         assert!(e.contains(&format!("`{key}`")), "{table}: {e}");
         assert!(e.contains(words), "{table}: {e}");
     }
-    let e = parse(&format!(
-        "{SECTION}[flutter]\nairspeeds = [10.0, 20.0]\nspeed = 3\n"
-    ))
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("speed") && e.contains("unknown field"), "{e}");
-    // No [structure]: the aero-only scenario with a [flutter] table.
-    let aero_only = SECTION.split("[structure]").next().unwrap().edit(
-        "[aero]\nk = [0.0]\nmoment_axis_x = 0.2032\n",
-        "[aero]\nk = [0.0]\nmoment_axis_x = 0.2032\n[[aero.mode]]\nname = \"heave\"\nkind = \"heave\"\n",
-    );
-    let e = parse(&format!("{aero_only}[flutter]\nairspeeds = [10.0, 20.0]\n"))
+    let e = parse(&section().add_table("flutter", "airspeeds = [10.0, 20.0]\nspeed = 3"))
         .unwrap_err()
         .to_string();
+    assert!(e.contains("speed") && e.contains("unknown field"), "{e}");
+    // No [structure]: the aero-only scenario with a [flutter] table.
+    let aero_only = section()
+        .remove("structure")
+        .remove("flight")
+        .remove("simulation")
+        .push("aero.mode", "name = \"heave\"\nkind = \"heave\"")
+        .add_table("flutter", "airspeeds = [10.0, 20.0]");
+    let e = parse(&aero_only).unwrap_err().to_string();
     assert!(e.contains("`flutter`") && e.contains("[structure]"), "{e}");
     // No [flutter] table: analyse says what to add.
-    let s = parse(SECTION).unwrap();
+    let s = parse(&section()).unwrap();
     let e = common::flutter(&s, None).unwrap_err().to_string();
     assert!(e.contains("`flutter`") && e.contains("airspeeds"), "{e}");
 }
@@ -268,8 +243,7 @@ fn bad_flutter_input_is_refused() {
 fn cli_flutter_json_keys() {
     let dir = std::env::temp_dir().join(format!("doublet_flutter_cli_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("section_flutter.toml");
-    std::fs::write(&file, format!("{SECTION}{FLUTTER}")).unwrap();
+    let file = section().add_table("flutter", FLUTTER).write(&dir);
     let out = Command::new(env!("CARGO_BIN_EXE_doublet"))
         .args([
             "flutter",
@@ -385,14 +359,13 @@ fn goland_coarse_mesh_both_methods_agree() {
 /// still needs both at parse time.
 #[test]
 fn flutter_needs_no_simulation_nor_airspeed() {
-    let without = SECTION
-        .edit("airspeed = 50.0\n", "")
-        .edit("[simulation]\nduration = 0.1\ntime_step = 0.001\n", "");
-    assert!(!without.contains("airspeed = ") && !without.contains("[simulation]"));
-    let s = parse(&format!("{without}{FLUTTER}")).unwrap();
+    let without = section().remove("flight.airspeed").remove("simulation");
+    let text = without.text();
+    assert!(!text.contains("airspeed = ") && !text.contains("[simulation]"));
+    let s = parse(&without.clone().add_table("flutter", FLUTTER)).unwrap();
     assert!(s.run.is_none() && s.plant.is_some());
     let r = common::flutter(&s, None).unwrap();
-    let full = common::flutter(&section(), None).unwrap();
+    let full = common::flutter(&flutter_section(), None).unwrap();
     assert_eq!(r.flutter(), full.flutter());
     assert!(r.flutter().is_some());
     let err = s.run_setup("run").unwrap_err().to_string();
@@ -402,10 +375,12 @@ fn flutter_needs_no_simulation_nor_airspeed() {
             && err.contains("doublet run"),
         "{err}"
     );
-    let with_airspeed = parse(&format!(
-        "{}{FLUTTER}",
-        without.edit("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
-    ))
+    let with_airspeed = parse(
+        &without
+            .clone()
+            .insert("flight.airspeed", 50.0)
+            .add_table("flutter", FLUTTER),
+    )
     .unwrap();
     let err = with_airspeed.run_setup("export").unwrap_err().to_string();
     assert!(
@@ -415,8 +390,11 @@ fn flutter_needs_no_simulation_nor_airspeed() {
     // The CLI: flutter runs, run refuses with the key.
     let dir = std::env::temp_dir().join(format!("doublet_flutter_only_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("flutter_only.toml");
-    std::fs::write(&file, format!("{without}{FLUTTER}")).unwrap();
+    let file = without
+        .clone()
+        .add_table("flutter", FLUTTER)
+        .named("flutter_only")
+        .write(&dir);
     let bin = env!("CARGO_BIN_EXE_doublet");
     let flutter = Command::new(bin)
         .args(["flutter", file.to_str().unwrap(), "--json", "--no-files"])
@@ -443,10 +421,11 @@ fn flutter_needs_no_simulation_nor_airspeed() {
     );
     let _ = std::fs::remove_dir_all(&dir);
     // A [gust] asks for a run: without [simulation] the file is refused.
-    let err = parse(&format!(
-        "{}[gust]\nkind = \"sharp_edged\"\namplitude = 1.0\n",
-        without.edit("density = 0.909\n", "density = 0.909\nairspeed = 50.0\n")
-    ))
+    let err = parse(
+        &without
+            .insert("flight.airspeed", 50.0)
+            .add_table("gust", "kind = \"sharp_edged\"\namplitude = 1.0"),
+    )
     .err()
     .unwrap()
     .to_string();

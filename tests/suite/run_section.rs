@@ -16,81 +16,38 @@ use doublet::scenario::{ScenarioError, parse};
 use doublet::sim::integrate::{rk4_step, zero_order_hold};
 
 use crate::common;
-use crate::common::Edit;
+use crate::common::Case;
 
-/// A small BACT-like section (4 x 8 elements per half wing) with a flap, a gust and a
-/// flap command; `extra` replaces the default [simulation], [gust] and [[command]] tables.
-fn scenario(extra: &str) -> String {
-    format!(
-        r#"
-name = "test_section"
-[reference]
-semichord = 0.2032
-[flow]
-mach = 0.3
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 0.4064
-tip_le = [0.0, 0.8128]
-tip_chord = 0.4064
-nchord = 4
-nspan = 8
-mirror = true
-[[control_surface]]
-name = "flap"
-surface = "wing"
-span = [0.5, 1.0]
-hinge_chord_fraction = 0.75
-[aero]
-k = [0.0]
-moment_axis_x = 0.2032
-[rfa]
-k = [0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0]
-n_lags = 3
-[structure]
-kind = "section"
-mass = 88.0
-inertia = 3.8
-elastic_axis_x = 0.2032
-cg_x = 0.21
-plunge_frequency = 3.33
-pitch_frequency = 5.2
-plunge_damping_ratio = DAMPING
-pitch_damping_ratio = DAMPING
-[[actuator]]
-surface = "flap"
-order = 2
-frequency = 30.0
-damping = 0.7
-[flight]
-airspeed = 98.6
-density = 0.909
-altitude = 3000.0
-{extra}
-"#
-    )
+/// A small BACT-like section ([`Case::bact_section`]: 4 x 8 elements per half wing) with the
+/// flap over the outer half span, 3 lags, the cg at 0.21 m, damping ratios `zeta` and no
+/// [simulation] or [gust].
+fn section(zeta: f64) -> Case {
+    Case::bact_section()
+        .set("name", "test_section")
+        .set("control_surface[0].span", vec![0.5, 1.0])
+        .set("rfa.n_lags", 3)
+        .set("structure.cg_x", 0.21)
+        .set("structure.plunge_damping_ratio", zeta)
+        .set("structure.pitch_damping_ratio", zeta)
+        .remove("simulation")
+        .remove("gust")
 }
 
-const GUST: &str = r#"
-[simulation]
-duration = 0.6
-time_step = 0.0005
-gust_start_time = 0.02
-[gust]
-kind = "one_minus_cosine"
-gradient = 9.0
-amplitude = 10.0
-[[command]]
-surface = "flap"
-kind = "doublet"
-amplitude = 0.02
-start = 0.3
-width = 0.1
-"#;
-
-fn with_damping(text: String, zeta: f64) -> String {
-    text.edit("DAMPING", &zeta.to_string())
+/// The section of the tests: 2 % damping, a 0.6 s run, a 1-cos gust and a flap doublet.
+fn gust_section() -> Case {
+    section(0.02)
+        .add_table(
+            "simulation",
+            "duration = 0.6\ntime_step = 0.0005\ngust_start_time = 0.02",
+        )
+        .add_table(
+            "gust",
+            "kind = \"one_minus_cosine\"\ngradient = 9.0\namplitude = 10.0",
+        )
+        .push(
+            "command",
+            "surface = \"flap\"\nkind = \"doublet\"\namplitude = 0.02\nstart = 0.3\nwidth = 0.1",
+        )
 }
 
 fn matrix(v: &serde_json::Value) -> DMatrix<f64> {
@@ -203,24 +160,21 @@ fn check_consistency(tag: &str, text: &str, samples: usize, files: &[(&str, &str
 
 #[test]
 fn model_json_reproduces_the_timeseries() {
-    check_consistency(
-        "consistency",
-        &with_damping(scenario(GUST), 0.02),
-        1201,
-        &[],
-    );
+    check_consistency("consistency", &gust_section().text(), 1201, &[]);
 }
 
 /// The same with a first-order actuator (no δ'' term) and a ramped sharp-edged gust.
 #[test]
 fn first_order_actuator_and_sharp_gust_are_consistent() {
-    let text = with_damping(scenario(GUST), 0.02)
-        .edit("order = 2", "order = 1")
-        .edit("damping = 0.7\n", "")
-        .edit(
-            "kind = \"one_minus_cosine\"\ngradient = 9.0\namplitude = 10.0",
+    let text = gust_section()
+        .set("actuator[0].order", 1)
+        .remove("actuator[0].damping")
+        .remove("gust")
+        .add_table(
+            "gust",
             "kind = \"sharp_edged\"\namplitude = 5.0\nramp = 0.5",
-        );
+        )
+        .text();
     assert!(text.contains("sharp_edged") && text.contains("order = 1"));
     check_consistency("first_order", &text, 1201, &[]);
 }
@@ -229,10 +183,13 @@ fn first_order_actuator_and_sharp_gust_are_consistent() {
 /// reproduce the log too, and the filtered gust velocity is an output.
 #[test]
 fn dryden_turbulence_is_consistent() {
-    let text = with_damping(scenario(GUST), 0.02).edit(
-        "kind = \"one_minus_cosine\"\ngradient = 9.0\namplitude = 10.0",
-        "kind = \"dryden\"\nintensity = 3.0\nscale = 50.0\nseed = 7",
-    );
+    let text = gust_section()
+        .remove("gust")
+        .add_table(
+            "gust",
+            "kind = \"dryden\"\nintensity = 3.0\nscale = 50.0\nseed = 7",
+        )
+        .text();
     assert!(text.contains("dryden"));
     check_consistency("dryden", &text, 1201, &[]);
     let s = parse(&text, Path::new("case.toml")).unwrap();
@@ -254,7 +211,9 @@ fn dryden_turbulence_is_consistent() {
 #[test]
 fn pitch_rate_feedback_damps_and_stays_consistent() {
     let gains = r#"{"inputs": ["command.flap"], "outputs": ["pitch_rate"], "K": [[0.05]]}"#;
-    let text = with_damping(scenario(GUST), 0.02) + "[feedback]\ngain_file = \"gains.json\"\n";
+    let text = gust_section()
+        .add_table("feedback", "gain_file = \"gains.json\"")
+        .text();
     check_consistency("feedback", &text, 1201, &[("gains.json", gains)]);
     let dir = common::temp_dir("run", "feedback_margin");
     std::fs::write(dir.join("gains.json"), gains).unwrap();
@@ -286,7 +245,7 @@ fn pitch_rate_feedback_damps_and_stays_consistent() {
 /// set before the first step, so one sample is kept.
 #[test]
 fn a_stopped_run_still_writes_complete_files() {
-    let s = parse(&with_damping(scenario(GUST), 0.02), Path::new("case.toml")).unwrap();
+    let s = parse(&gust_section().text(), Path::new("case.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(true)).unwrap();
     assert!(result.interrupted);
     assert_eq!(result.times.len(), 1);
@@ -305,8 +264,7 @@ fn a_stopped_run_still_writes_complete_files() {
 /// step is halved, towards the ZOH answer.
 #[test]
 fn zero_order_hold_is_the_limit_of_rk4() {
-    let text = with_damping(scenario(GUST), 0.02);
-    let s = parse(&text, Path::new("case.toml")).unwrap();
+    let s = parse(&gust_section().text(), Path::new("case.toml")).unwrap();
     let (plant, setup) = s.run_setup("run").unwrap();
     let (model, _) = build_model(&s, false).unwrap();
     let dt = setup.time_step;
@@ -340,14 +298,13 @@ fn zero_order_hold_is_the_limit_of_rk4() {
 #[test]
 fn a_control_step_settles_on_the_static_solution() {
     let delta0 = 0.01;
-    let text = with_damping(
-        scenario(&format!(
-            "[simulation]\nduration = 3.0\ntime_step = 0.001\n[[command]]\nsurface = \"flap\"\n\
-             kind = \"step\"\namplitude = {delta0}\nstart = 0.0\n"
-        )),
-        0.6,
-    );
-    let s = parse(&text, Path::new("case.toml")).unwrap();
+    let case = section(0.6)
+        .add_table("simulation", "duration = 3.0\ntime_step = 0.001")
+        .push(
+            "command",
+            &format!("surface = \"flap\"\nkind = \"step\"\namplitude = {delta0}\nstart = 0.0"),
+        );
+    let s = parse(&case.text(), Path::new("case.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
     let last = result.outputs.last().unwrap();
     let out = |n: &str| last[result.model.output_index(n).unwrap()];
@@ -411,78 +368,75 @@ fn error_of(text: &str) -> String {
     }
 }
 
-fn sim(duration: &str, step: &str) -> String {
-    with_damping(
-        scenario(&format!(
-            "[simulation]\nduration = {duration}\ntime_step = {step}\n"
-        )),
-        0.02,
+/// The section with 2 % damping and a run of `duration` in steps of `step` (TOML numbers).
+fn sim(duration: &str, step: &str) -> Case {
+    section(0.02).add_table(
+        "simulation",
+        &format!("duration = {duration}\ntime_step = {step}"),
     )
 }
 
 #[test]
 fn bad_input_is_named() {
-    let cases: Vec<(String, &str, &str)> = vec![
+    let cases: Vec<(Case, &str, &str)> = vec![
         (sim("-1.0", "0.001"), "`simulation.duration`", "> 0"),
         (sim("1.0", "0.0"), "`simulation.time_step`", "> 0"),
         (sim("1.0", "-0.001"), "`simulation.time_step`", "> 0"),
         (sim("1.0", "2.0"), "`simulation.time_step`", "exceeds"),
         (sim("1.0", "1e-9"), "`simulation.time_step`", "at most"),
         (
-            sim("1.0", "0.001").edit("mach = 0.3", "mach = 1.2"),
+            sim("1.0", "0.001").set("flow.mach", 1.2),
             "`flow.mach`",
             "subsonic",
         ),
         (
-            sim("1.0", "0.001").edit("mass = 88.0\n", ""),
+            sim("1.0", "0.001").remove("structure.mass"),
             "`structure.mass`",
             "missing field `mass`",
         ),
         (
-            sim("1.0", "0.001").edit("kind = \"section\"", "kind = \"sectoin\""),
+            sim("1.0", "0.001").set("structure.kind", "sectoin"),
             "`structure.kind`",
             "allowed: section",
         ),
         (
-            sim("1.0", "0.001").edit("pitch_frequency = 5.2", "pitch_frequency = 5.2\nspring = 1"),
+            sim("1.0", "0.001").insert("structure.spring", 1),
             "`structure.spring`",
             "unknown field",
         ),
         (
-            sim("1.0", "0.001").edit("density = 0.909", "density = -1.0"),
+            sim("1.0", "0.001").set("flight.density", -1.0),
             "`flight.density`",
             "> 0",
         ),
         (
-            sim("1.0", "0.001")
-                + "[[command]]\nsurface = \"aileron\"\nkind = \"step\"\namplitude = 0.1\n",
+            sim("1.0", "0.001").push(
+                "command",
+                "surface = \"aileron\"\nkind = \"step\"\namplitude = 0.1",
+            ),
             "`command[0].surface`",
             "allowed: `flap`",
         ),
         (
-            sim("1.0", "0.001").edit("order = 2", "order = 3"),
+            sim("1.0", "0.001").set("actuator[0].order", 3),
             "`actuator[0].order`",
             "1 or 2",
         ),
     ];
-    for (text, key, words) in cases {
-        let message = error_of(&text);
+    for (case, key, words) in cases {
+        let message = error_of(&case.text());
         assert!(message.contains("case.toml"), "file not named: {message}");
         assert!(message.contains(key), "{key} not named: {message}");
         assert!(message.contains(words), "`{words}` missing: {message}");
     }
     // Without [simulation] the file is a fit / flutter case; `doublet run` names the table.
-    let s = parse(&with_damping(scenario(""), 0.02), Path::new("case.toml")).unwrap();
+    let s = parse(&section(0.02).text(), Path::new("case.toml")).unwrap();
     let message = s.run_setup("run").unwrap_err().to_string();
     for words in ["case.toml", "`simulation`", "missing", "doublet run"] {
         assert!(message.contains(words), "`{words}` missing: {message}");
     }
     // A run table without a structure.
-    let text = with_damping(scenario(GUST), 0.02);
-    let start = text.find("[structure]").unwrap();
-    let end = text.find("[[actuator]]").unwrap();
-    let no_structure = format!("{}{}", &text[..start], &text[end..]);
-    let message = error_of(&no_structure);
+    let message = error_of(&gust_section().remove("structure").text());
     assert!(message.contains("[structure]"), "{message}");
 }
 
@@ -491,7 +445,7 @@ fn bad_input_is_named() {
 fn the_cli_rejects_a_bad_scenario() {
     let dir = common::temp_dir("run", "bad");
     let file = dir.join("case.toml");
-    std::fs::write(&file, sim("1.0", "0.0")).unwrap();
+    std::fs::write(&file, sim("1.0", "0.0").text()).unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_doublet"))
         .args([
             "run",
@@ -515,7 +469,7 @@ fn the_cli_rejects_a_bad_scenario() {
 /// mass-matrix rearrangement of `statespace::assemble` at once.
 #[test]
 fn the_state_space_matches_the_fitted_frequency_response() {
-    let s = parse(&with_damping(scenario(GUST), 0.02), Path::new("case.toml")).unwrap();
+    let s = parse(&gust_section().text(), Path::new("case.toml")).unwrap();
     let (plant, setup) = s.run_setup("run").unwrap();
     let (model, fit) = build_model(&s, false).unwrap();
     let (b, u): (f64, f64) = (0.2032, setup.flight.airspeed);
