@@ -5,33 +5,21 @@ use std::path::Path;
 use doublet::scenario::{Scenario, parse};
 use num_complex::Complex64;
 
-/// The contract's AR 2 rectangular wing (chord 2 = 2b, semispan 2), pitching about mid-chord.
-fn rectangular_ar2(nchord: usize, nspan: usize, mach: f64, ks: &str) -> Scenario {
-    let text = format!(
-        r#"
-[reference]
-semichord = 1.0
-[flow]
-mach = {mach}
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 2.0
-tip_le = [0.0, 2.0]
-tip_chord = 2.0
-nchord = {nchord}
-nspan = {nspan}
-mirror = true
-[aero]
-k = {ks}
-moment_axis_x = 1.0
-[[aero.mode]]
-name = "pitch"
-kind = "pitch"
-axis_x = 1.0
-"#
-    );
-    parse(&text, Path::new("rectangular_ar2.toml")).expect("valid scenario")
+use crate::common::Case;
+
+/// The contract's AR 2 rectangular wing ([`Case::ar2_wing`], chord 2 = 2b, semispan 2) on
+/// `nchord` x `nspan` elements per half, pitching about mid-chord at `mach`, one `k`.
+fn rectangular_ar2(nchord: i64, nspan: i64, mach: f64, k: f64) -> Scenario {
+    let case = Case::ar2_wing()
+        .remove("name")
+        .remove("control_surface")
+        .remove("rfa")
+        .set("flow.mach", mach)
+        .set("surface[0].nchord", nchord)
+        .set("surface[0].nspan", nspan)
+        .set("aero.k", vec![k])
+        .modes(&["pitch"]);
+    parse(&case.text(), Path::new("rectangular_ar2.toml")).expect("valid scenario")
 }
 
 fn pitch_cl(s: &Scenario, k: f64) -> Complex64 {
@@ -48,7 +36,7 @@ fn pitching_rectangular_wing_matches_the_printed_lift() {
         (2, Complex64::new(2.4, 3.2)),
         (10, Complex64::new(2.1, 3.4)),
     ] {
-        let cl = pitch_cl(&rectangular_ar2(5, nspan, 0.0, "[1.0]"), 1.0);
+        let cl = pitch_cl(&rectangular_ar2(5, nspan, 0.0, 1.0), 1.0);
         println!("Ny = {nspan}: CL = {cl:.4} (paper {printed})");
         assert!(
             (cl.re - printed.re).abs() <= 0.05,
@@ -69,7 +57,7 @@ fn pitching_rectangular_wing_matches_the_printed_lift() {
 fn steady_lift_slope_converges_to_the_lifting_surface_value() {
     let slopes: Vec<f64> = [10, 20, 40, 80]
         .iter()
-        .map(|&n| pitch_cl(&rectangular_ar2(5, n, 0.0, "[0.0]"), 0.0).re)
+        .map(|&n| pitch_cl(&rectangular_ar2(5, n, 0.0, 0.0), 0.0).re)
         .collect();
     println!("CL_alpha for Ny = 10, 20, 40, 80: {slopes:?}");
     assert!(
@@ -144,7 +132,7 @@ axis_x = 0.5
 /// the solution is continuous at k = 0 and the lift's imaginary part is O(k).
 #[test]
 fn steady_solution_is_the_limit_of_the_unsteady_one() {
-    let s = rectangular_ar2(5, 6, 0.5, "[0.0]");
+    let s = rectangular_ar2(5, 6, 0.5, 0.0);
     let steady = pitch_cl(&s, 0.0);
     for k in [1e-3, 1e-5, 1e-7] {
         let cl = pitch_cl(&s, k);

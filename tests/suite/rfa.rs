@@ -11,6 +11,8 @@ use doublet::scenario::parse;
 use num_complex::Complex64;
 use serde_json::Value;
 
+use crate::common::Case;
+
 // ---- Helpers ---------------------------------------------------------------------------
 
 /// p/(p + β) and the polynomial terms at p = ik, written out independently of the crate.
@@ -81,31 +83,18 @@ fn theodorsen(k: f64) -> Complex64 {
     h1 / (h1 + Complex64::i() * h0)
 }
 
-const TOML_WING: &str = r#"
-[reference]
-semichord = 1.0
-[flow]
-mach = 0.0
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 2.0
-tip_le = [0.0, 2.0]
-tip_chord = 2.0
-nchord = 4
-nspan = 4
-mirror = true
-[aero]
-k = [0.0]
-moment_axis_x = 1.0
-[[aero.mode]]
-name = "heave"
-kind = "heave"
-[[aero.mode]]
-name = "pitch"
-kind = "pitch"
-axis_x = 1.0
-"#;
+/// The AR 2 rectangular wing of [`Case::ar2_wing`] on 4 x 4 elements per half, heave and
+/// pitch about mid-chord, steady `[aero] k`, no flap and no `[rfa]`.
+fn pitch_heave_wing() -> Case {
+    Case::ar2_wing()
+        .remove("name")
+        .set("surface[0].nchord", 4)
+        .set("surface[0].nspan", 4)
+        .remove("control_surface")
+        .set("aero.k", vec![0.0])
+        .modes(&["heave", "pitch"])
+        .remove("rfa")
+}
 
 // ---- Tests -------------------------------------------------------------------------------
 
@@ -341,7 +330,7 @@ fn exact_at_zero_and_drop_a2_hold() {
 /// mid-chord, k in [0, 1.5] (the default sampling cut at 1.5), 4 lags.
 #[test]
 fn rigid_pitch_heave_wing_fits_within_two_percent_with_four_lags() {
-    let s = parse(TOML_WING, Path::new("pitch_heave.toml")).unwrap();
+    let s = parse(&pitch_heave_wing().text(), Path::new("pitch_heave.toml")).unwrap();
     let k = [0.0, 0.01, 0.03, 0.06, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5];
     let table = gaf::sweep(&s.model, &k, false);
     let samples = Samples::from_gaf(&table);
@@ -384,7 +373,7 @@ fn rigid_pitch_heave_wing_fits_within_two_percent_with_four_lags() {
 
 #[test]
 fn heave_and_pitch_rows_are_the_half_wings_lift_and_moment() {
-    let s = parse(TOML_WING, Path::new("pitch_heave.toml")).unwrap();
+    let s = parse(&pitch_heave_wing().text(), Path::new("pitch_heave.toml")).unwrap();
     let area = s.model.mesh.total_area();
     let layout = gaf::GafLayout::new(&s.model);
     assert_eq!(
@@ -423,8 +412,9 @@ fn heave_and_pitch_rows_are_the_half_wings_lift_and_moment() {
 
 // ---- Bad input ---------------------------------------------------------------------------
 
+/// The error of [`pitch_heave_wing`] with the `[rfa]` table `rfa`.
 fn scenario_error(rfa: &str) -> String {
-    let text = format!("{TOML_WING}[rfa]\n{rfa}\n");
+    let text = pitch_heave_wing().add_table("rfa", rfa).text();
     match parse(&text, Path::new("cases/bad_fit.toml")) {
         Ok(_) => panic!("expected an error for [rfa] {rfa}"),
         Err(e) => e.to_string(),
@@ -452,7 +442,7 @@ fn bad_rfa_tables_are_clear_errors() {
             "one weight per k",
         ),
         (
-            "[[rfa.entry_weight]]\nrow = \"lift\"\ncolumn = \"nose\"\nweight = 2.0",
+            "[[entry_weight]]\nrow = \"lift\"\ncolumn = \"nose\"\nweight = 2.0",
             "rfa.entry_weight[0].column",
             "heave",
         ),
@@ -503,51 +493,21 @@ fn the_library_checks_its_input_too() {
 
 // ---- The command line contract -----------------------------------------------------------
 
-const CONTRACT: &str = r#"[reference]
-semichord = 1.0
-[flow]
-mach = 0.0
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 2.0
-tip_le = [0.0, 2.0]
-tip_chord = 2.0
-nchord = 5
-nspan = 4
-mirror = true
-[[control_surface]]
-name = "flap"
-surface = "wing"
-span = [0.5, 1.0]
-hinge_chord_fraction = 0.8
-[aero]
-k = [0.0, 0.5, 1.0]
-moment_axis_x = 1.0
-[[aero.mode]]
-name = "pitch"
-kind = "pitch"
-axis_x = 1.0
-[[aero.mode]]
-name = "heave"
-kind = "heave"
-[[aero.mode]]
-name = "flap"
-kind = "control"
-surface = "flap"
-[[aero.mode]]
-name = "gust"
-kind = "gust"
-[rfa]
-n_lags = 4
-k = [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
-"#;
+/// The contract's wing: [`Case::ar2_wing`] on 5 x 4 elements per half, the modes pitch,
+/// heave, flap and gust, and 4 lags over 8 values of k.
+fn contract() -> Case {
+    Case::ar2_wing()
+        .remove("name")
+        .set("surface[0].nspan", 4)
+        .modes(&["pitch", "heave", "flap", "gust"])
+        .set("rfa.k", vec![0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0])
+        .remove("rfa.optimize_lags")
+}
 
-fn run_fit(text: &str, name: &str) -> Value {
+fn run_fit(case: Case, name: &str) -> Value {
     let dir = std::env::temp_dir().join(format!("doublet_rfa_{}_{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join(format!("{name}.toml"));
-    std::fs::write(&file, text).unwrap();
+    let file = case.named(name).write(&dir);
     let out = Command::new(env!("CARGO_BIN_EXE_doublet"))
         .args(["fit", file.to_str().unwrap(), "--json", "--out"])
         .arg(dir.join("out"))
@@ -631,7 +591,7 @@ fn rebuilt_max_rel(v: &Value) -> f64 {
 
 #[test]
 fn fit_json_contract_and_rebuilt_error() {
-    let v = run_fit(CONTRACT, "contract");
+    let v = run_fit(contract(), "contract");
     for key in ["k", "lags", "rows", "columns", "terms", "samples", "error"] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
@@ -665,8 +625,11 @@ fn fit_json_contract_and_rebuilt_error() {
 
 #[test]
 fn separate_gust_lags_are_reported_and_rebuilt() {
-    let text = format!("{CONTRACT}gust_n_lags = 2\nexact_at_k = 0.5\ndrop_a2 = true\n");
-    let v = run_fit(&text, "gust");
+    let case = contract()
+        .insert("rfa.gust_n_lags", 2)
+        .insert("rfa.exact_at_k", 0.5)
+        .insert("rfa.drop_a2", true);
+    let v = run_fit(case, "gust");
     assert_eq!(v["gust_lags"].as_array().unwrap().len(), 2);
     let g = v["gust_terms"].as_array().unwrap();
     assert_eq!(g.len(), 5);
