@@ -5,6 +5,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+use crate::common::Case;
+
 fn run(scenario: &str, tag: &str) -> PathBuf {
     let out =
         std::env::temp_dir().join(format!("doublet-determinism-{}-{tag}", std::process::id()));
@@ -46,19 +48,12 @@ fn a_gust_run_is_reproducible() {
 
 #[test]
 fn a_turbulence_run_is_reproducible() {
-    let text = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap();
-    let start = text.find("[gust]").expect("a [gust] table");
-    let end = text[start + 1..]
-        .find("\n[")
-        .map_or(text.len(), |i| start + 1 + i);
-    let turbulent = format!(
-        "{}[gust]\nkind = \"dryden\"\nintensity = 1.5\nseed = 7\n{}",
-        &text[..start],
-        &text[end..]
-    );
     let dir = std::env::temp_dir().join(format!("doublet-determinism-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("turbulent.toml");
-    std::fs::write(&path, turbulent).unwrap();
+    let path = Case::bundled("bact_section_gust")
+        .remove("gust")
+        .add_table("gust", "kind = \"dryden\"\nintensity = 1.5\nseed = 7")
+        .named("turbulent")
+        .write(&dir);
     same_files(path.to_str().unwrap(), "turbulence");
 }

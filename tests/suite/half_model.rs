@@ -16,7 +16,7 @@ use doublet::scenario::{self, Scenario};
 use doublet::structure::{ModeShape, aero_mode};
 
 use crate::common;
-use crate::common::Edit;
+use crate::common::{Case, Edit};
 
 /// 1e-8: the flutter points are found by bisection on each model, which follow the same path
 /// while the GAFs agree (to the DPM's round-off, 1e-12) and stop at the same tolerance.
@@ -162,20 +162,21 @@ fn goland_beam_mirrored_equals_two_surfaces() {
 /// the wing's two halves computed explicitly.
 #[test]
 fn section_on_a_mirrored_wing_equals_two_surfaces() {
-    let text = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap();
-    let text = text.edit_first("nchord = 8", "nchord = 4");
-
-    let text = text.edit_first("cg_x = 0.2032 ", "cg_x = 0.26 ");
-    let text = text.edit_first("duration = ", "duration = 0.3 #");
-    let text = format!("{text}\n[flutter]\nairspeed_range = [20.0, 300.0]\nn_airspeeds = 29\n");
-    let mirrored = parse(&text, "section_mirrored.toml");
-    let two = text.edit_first("\nmirror = true", "\nmirror = false");
-    let two = two.edit_first(
-        "[[control_surface]]",
-        "[[surface]]\nname = \"left\"\nroot_le = [0.0, -0.8128]\nroot_chord = 0.4064\n\
-         tip_le = [0.0, 0.0]\ntip_chord = 0.4064\nnchord = 4\nnspan = 20\n\n[[control_surface]]",
+    let case = Case::bundled("bact_section_gust")
+        .set("surface[0].nchord", 4)
+        .set("structure.cg_x", 0.26)
+        .set("simulation.duration", 0.3)
+        .add_table(
+            "flutter",
+            "airspeed_range = [20.0, 300.0]\nn_airspeeds = 29",
+        );
+    let mirrored = parse(&case.text(), "section_mirrored.toml");
+    let two = case.set("surface[0].mirror", false).push(
+        "surface",
+        "name = \"left\"\nroot_le = [0.0, -0.8128]\nroot_chord = 0.4064\n\
+         tip_le = [0.0, 0.0]\ntip_chord = 0.4064\nnchord = 4\nnspan = 20",
     );
-    let mut explicit = parse(&two, "section_two_surfaces.toml");
+    let mut explicit = parse(&two.text(), "section_two_surfaces.toml");
     let plant = explicit.plant.as_mut().unwrap();
     plant.structure.mass *= 2.0;
     plant.structure.stiffness *= 2.0;

@@ -12,7 +12,7 @@ use doublet::run::simulate;
 use doublet::scenario;
 
 use crate::common;
-use crate::common::Edit;
+use crate::common::Case;
 
 /// The topic a timeseries.csv column belongs to in the bundled section scenario.
 fn expected_topic(column: &str) -> &'static str {
@@ -286,10 +286,10 @@ fn interrupted_run_leaves_finished_mcap() {
 /// and the run's instability warning is not repeated as a plain warning.
 #[test]
 fn unstable_flight_logs_a_flutter_warning() {
-    let text = std::fs::read_to_string("scenarios/bact_section_gust.toml")
-        .unwrap()
-        .edit("airspeed = 98.6 ", "airspeed = 260.0")
-        .edit("duration = 1.5 ", "duration = 0.2");
+    let text = Case::bundled("bact_section_gust")
+        .set("flight.airspeed", 260.0)
+        .set("simulation.duration", 0.2)
+        .text();
     let s = scenario::parse(&text, std::path::Path::new("scenarios/fast.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
     assert!(

@@ -7,24 +7,22 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::common;
-use crate::common::Edit;
+use crate::common::Case;
 
 const WIDE: &str = "times wider than long";
 
-/// The scenario file `name` with nchord = 40 (elements 0.010 m long, 0.041 m wide) when
+/// The bundled scenario `name` with nchord = 40 (elements 0.010 m long, 0.041 m wide) when
 /// `wide`, written into `dir`.
 fn scenario(dir: &Path, name: &str, wide: bool) -> PathBuf {
-    let text = std::fs::read_to_string(Path::new("scenarios").join(name)).unwrap();
-    assert!(text.contains("\nnchord = 8\n"));
-    let text = if wide {
-        text.edit_first("\nnchord = 8\n", "\nnchord = 40\n")
+    let case = Case::bundled(name);
+    assert_eq!(case.get("surface[0].nchord").as_integer(), Some(8));
+    let case = if wide {
+        case.set("surface[0].nchord", 40)
     } else {
-        text
+        case
     };
-    let text = format!("{text}\n[flutter]\nairspeeds = [20.0, 40.0]\n");
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
+    case.add_table("flutter", "airspeeds = [20.0, 40.0]")
+        .write(dir)
 }
 
 fn stderr_of(args: &[&str]) -> String {
@@ -41,8 +39,8 @@ fn stderr_of(args: &[&str]) -> String {
 fn every_command_that_solves_the_dpm_warns_about_wide_elements() {
     let dir = common::temp_dir("mesh_warnings", "wide");
     for (wide, expect) in [(true, true), (false, false)] {
-        let file = scenario(&dir, "bact_section_gust.toml", wide);
-        let sweep = scenario(&dir, "section_gust_length_sweep.toml", wide);
+        let file = scenario(&dir, "bact_section_gust", wide);
+        let sweep = scenario(&dir, "section_gust_length_sweep", wide);
         let (f, s) = (file.to_str().unwrap(), sweep.to_str().unwrap());
         let out = dir.join("out");
         let o = out.to_str().unwrap();

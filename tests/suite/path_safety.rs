@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use doublet::files::resolve_inside;
 use doublet::scenario::parse;
 
+use crate::common::Case;
+
 #[test]
 fn resolve_inside_accepts_relative_paths_only() {
     let base = Path::new("/data/scenarios");
@@ -53,11 +55,14 @@ fn scratch(tag: &str) -> PathBuf {
     d
 }
 
-fn section() -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/bact_section_gust.toml"),
-    )
-    .unwrap()
+/// The bundled section with a `[[command]]` table reading `file`, as text.
+fn with_command_file(file: &str) -> String {
+    Case::bundled("bact_section_gust")
+        .push(
+            "command",
+            &format!("surface = \"flap\"\nkind = \"table\"\nfile = \"{file}\""),
+        )
+        .text()
 }
 
 fn error_of(text: &str, file: &Path) -> String {
@@ -73,31 +78,19 @@ fn a_command_table_outside_the_folder_is_refused() {
     // The file exists, one folder up: still refused.
     std::fs::write(dir.parent().unwrap().join("x.csv"), "0,0\n1,0.01\n").unwrap();
     let file = dir.join("s.toml");
-    let text = format!(
-        "{}\n[[command]]\nsurface = \"flap\"\nkind = \"table\"\nfile = \"../x.csv\"\n",
-        section()
-    );
-    let m = error_of(&text, &file);
+    let m = error_of(&with_command_file("../x.csv"), &file);
     assert!(m.starts_with(&format!("{}: ", file.display())), "{m}");
     assert!(m.contains("`command[0].file`"), "{m}");
     assert!(m.contains("`../x.csv` leaves the scenario's folder"), "{m}");
-    let text = format!(
-        "{}\n[[command]]\nsurface = \"flap\"\nkind = \"table\"\nfile = \"{}\"\n",
-        section(),
-        dir.parent().unwrap().join("x.csv").display()
-    );
-    let m = error_of(&text, &file);
+    let outside = dir.parent().unwrap().join("x.csv");
+    let m = error_of(&with_command_file(&outside.display().to_string()), &file);
     assert!(
         m.contains("`command[0].file`") && m.contains("absolute path"),
         "{m}"
     );
     // Inside the folder it is read.
     std::fs::write(dir.join("x.csv"), "0,0\n1,0.01\n").unwrap();
-    let text = format!(
-        "{}\n[[command]]\nsurface = \"flap\"\nkind = \"table\"\nfile = \"./x.csv\"\n",
-        section()
-    );
-    parse(&text, &file).unwrap();
+    parse(&with_command_file("./x.csv"), &file).unwrap();
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
@@ -106,7 +99,9 @@ fn a_gain_file_outside_the_folder_is_refused() {
     let dir = scratch("gain");
     let file = dir.join("s.toml");
     for bad in ["../gains.json", "/etc/passwd"] {
-        let text = format!("{}\n[feedback]\ngain_file = \"{bad}\"\n", section());
+        let text = Case::bundled("bact_section_gust")
+            .add_table("feedback", &format!("gain_file = \"{bad}\""))
+            .text();
         let m = error_of(&text, &file);
         assert!(m.starts_with(&format!("{}: ", file.display())), "{m}");
         assert!(m.contains("`feedback.gain_file`") && m.contains(bad), "{m}");
@@ -119,13 +114,14 @@ fn a_gain_file_outside_the_folder_is_refused() {
 fn a_mode_file_outside_the_folder_is_refused() {
     let dir = scratch("modal");
     let file = dir.join("s.toml");
-    let text = section();
-    let start = text.find("[structure]").unwrap();
-    let end = text.find("[[actuator]]").unwrap();
     for bad in ["../modes.csv", "sub/../../modes.csv", "/tmp/modes.csv"] {
-        let modal =
-            format!("[structure]\nkind = \"modal\"\nfile = \"{bad}\"\nstiffness = [1.0, 2.0]\n\n");
-        let t = format!("{}{modal}{}", &text[..start], &text[end..]);
+        let t = Case::bundled("bact_section_gust")
+            .remove("structure")
+            .add_table(
+                "structure",
+                &format!("kind = \"modal\"\nfile = \"{bad}\"\nstiffness = [1.0, 2.0]"),
+            )
+            .text();
         let m = error_of(&t, &file);
         assert!(m.starts_with(&format!("{}: ", file.display())), "{m}");
         assert!(m.contains("`structure.file`") && m.contains(bad), "{m}");

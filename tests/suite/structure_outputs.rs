@@ -7,7 +7,7 @@ use doublet::run::build_model;
 use doublet::scenario::parse;
 use doublet::statespace::StateSpace;
 
-use crate::common::Edit;
+use crate::common::{Case, Edit};
 
 /// The C and D rows of an output, as one vector over [states, inputs].
 fn row(ss: &StateSpace, name: &str) -> Vec<f64> {
@@ -76,9 +76,9 @@ fn beam_tip_twist_and_deflections_follow_the_mode_shapes() {
 /// The section model's cg deflection: h - (x_cg - x_ea) α, with the cg moved 0.02 m aft.
 #[test]
 fn section_cg_deflection_is_plunge_minus_pitch_arm() {
-    let text = std::fs::read_to_string("scenarios/bact_section_gust.toml")
-        .unwrap()
-        .edit("cg_x = 0.2032", "cg_x = 0.2232");
+    let text = Case::bundled("bact_section_gust")
+        .set("structure.cg_x", 0.2232)
+        .text();
     let s = parse(&text, Path::new("scenarios/bact_section_gust.toml")).unwrap();
     let (ss, _) = build_model(&s, false).unwrap();
     let (cg, plunge, pitch) = (

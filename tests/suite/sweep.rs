@@ -7,17 +7,16 @@ use std::process::Command;
 use doublet::sweep::{self, case_name, parse_shard};
 
 use crate::common;
-use crate::common::Edit;
+use crate::common::Case;
 
-/// The bundled section scenario, shortened to 0.4 s, with `extra` appended.
-fn section(extra: &str) -> String {
-    let base = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/bact_section_gust.toml"),
-    )
-    .unwrap();
-    let base = base.edit("duration = 1.5 ", "duration = 0.4 ");
-    assert!(base.contains("duration = 0.4 "));
-    format!("{base}\n{extra}")
+/// The bundled section scenario, shortened to 0.4 s.
+fn section() -> Case {
+    Case::bundled("bact_section_gust").set("simulation.duration", 0.4)
+}
+
+/// [`section`] with the `[sweep]` table `sweep`, as text.
+fn swept(sweep: &str) -> String {
+    section().add_table("sweep", sweep).text()
 }
 
 fn doublet(args: &[&str]) -> (bool, String, String) {
@@ -51,7 +50,7 @@ fn three_case_sweep_writes_cases_and_names_the_critical_case() {
     let file = dir.join("s.toml");
     std::fs::write(
         &file,
-        section("[sweep]\nparameter = \"gust.gradient\"\nvalues = [9, 30, 60]\n"),
+        swept("parameter = \"gust.gradient\"\nvalues = [9, 30, 60]"),
     )
     .unwrap();
     let out = dir.join("out");
@@ -127,7 +126,7 @@ fn shard_runs_the_odd_cases_and_the_shards_merge() {
     let file = dir.join("s.toml");
     std::fs::write(
         &file,
-        section("[sweep]\nparameter = \"gust.gradient\"\nvalues = [9, 20, 40, 60, 80]\n"),
+        swept("parameter = \"gust.gradient\"\nvalues = [9, 20, 40, 60, 80]"),
     )
     .unwrap();
     let out = dir.join("out");
@@ -178,14 +177,14 @@ fn a_sweep_case_equals_a_plain_run() {
     let file = dir.join("s.toml");
     std::fs::write(
         &file,
-        section("[sweep]\nparameter = \"gust.gradient\"\nvalues = [9, 30]\n"),
+        swept("parameter = \"gust.gradient\"\nvalues = [9, 30]"),
     )
     .unwrap();
     let out = dir.join("out");
     run_ok(&file, &out, &[]);
     let plain = dir.join("plain.toml");
-    let text = section("").edit("gradient = 9.0 ", "gradient = 30.0 ");
-    assert!(text.contains("gradient = 30.0 "));
+    let text = section().set("gust.gradient", 30.0).text();
+    assert!(text.contains("\ngradient = 30.0\n"));
     std::fs::write(&plain, text).unwrap();
     let plain_out = dir.join("plain_out");
     run_ok(&plain, &plain_out, &[]);
@@ -196,14 +195,14 @@ fn a_sweep_case_equals_a_plain_run() {
     let file = dir.join("m.toml");
     std::fs::write(
         &file,
-        section("[sweep]\nparameter = \"flow.mach\"\nvalues = [0.3, 0.5]\n"),
+        swept("parameter = \"flow.mach\"\nvalues = [0.3, 0.5]"),
     )
     .unwrap();
     let out = dir.join("mach");
     let stdout = run_ok(&file, &out, &[]);
     assert!(stdout.contains("2 ran (2 GAF fits)"), "{stdout}");
     let plain = dir.join("plain_m.toml");
-    let text = section("").edit("mach = 0.3", "mach = 0.5");
+    let text = section().set("flow.mach", 0.5).text();
     std::fs::write(&plain, text).unwrap();
     let plain_out = dir.join("plain_m_out");
     run_ok(&plain, &plain_out, &[]);
@@ -217,7 +216,7 @@ fn a_sweep_case_equals_a_plain_run() {
 fn airspeed_and_command_frequency_sweeps_set_the_value() {
     let file = Path::new("/nowhere/s.toml");
     let s = sweep::parse(
-        &section("[sweep]\nparameter = \"flight.airspeed\"\nvalues = [80, 98.6]\n"),
+        &swept("parameter = \"flight.airspeed\"\nvalues = [80, 98.6]"),
         file,
     )
     .unwrap()
@@ -228,20 +227,27 @@ fn airspeed_and_command_frequency_sweeps_set_the_value() {
         80.0
     );
     assert_eq!(s.cases[1].name, "flight.airspeed=98.6");
-    let text = section(
-        "[[command]]\nsurface = \"flap\"\nkind = \"sine\"\namplitude = 0.01\nfrequency_hz = 1.0\n\
-         [sweep]\nparameter = \"command.frequency_hz\"\nvalues = [2, 7.5]\n",
-    );
+    let text = section()
+        .push(
+            "command",
+            "surface = \"flap\"\nkind = \"sine\"\namplitude = 0.01\nfrequency_hz = 1.0",
+        )
+        .add_table(
+            "sweep",
+            "parameter = \"command.frequency_hz\"\nvalues = [2, 7.5]",
+        )
+        .text();
     let s = sweep::parse(&text, file).unwrap().unwrap();
     let c = &s.cases[1].scenario.run.as_ref().unwrap().commands[0].1;
     assert!(format!("{c:?}").contains("7.5"), "{c:?}");
     assert_eq!(s.cases[1].name, "command.frequency_hz=7.5");
 }
 
-fn sweep_error(extra: &str) -> String {
+/// The error of [`section`] with the `[sweep]` table `sweep`.
+fn sweep_error(sweep: &str) -> String {
     let file = Path::new("/nowhere/bad.toml");
-    match sweep::parse(&section(extra), file) {
-        Ok(_) => panic!("accepted: {extra}"),
+    match sweep::parse(&swept(sweep), file) {
+        Ok(_) => panic!("accepted: {sweep}"),
         Err(e) => {
             let m = format!("{e:#}");
             assert!(m.starts_with("/nowhere/bad.toml: "), "{m}");
@@ -252,7 +258,7 @@ fn sweep_error(extra: &str) -> String {
 
 #[test]
 fn bad_sweeps_are_clear_errors() {
-    let m = sweep_error("[sweep]\nparameter = \"gust.length\"\nvalues = [9]\n");
+    let m = sweep_error("parameter = \"gust.length\"\nvalues = [9]");
     assert!(
         m.contains("`sweep.parameter`") && m.contains("unknown parameter `gust.length`"),
         "{m}"
@@ -263,43 +269,43 @@ fn bad_sweeps_are_clear_errors() {
         ),
         "{m}"
     );
-    let m = sweep_error("[sweep]\nparameter = \"gust.gradient\"\nvalues = []\n");
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = []");
     assert!(m.contains("`sweep.values`") && m.contains("empty"), "{m}");
-    let m = sweep_error("[sweep]\nparameter = \"gust.gradient\"\nvalues = [9, 120]\n");
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = [9, 120]");
     assert!(
         m.contains("`sweep.values[1]`") && m.contains("[9, 107]"),
         "{m}"
     );
-    let m = sweep_error("[sweep]\nparameter = \"gust.gradient\"\nvalues = [5]\n");
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = [5]");
     assert!(
         m.contains("`sweep.values[0]`") && m.contains("5 is out of range"),
         "{m}"
     );
-    let m = sweep_error("[sweep]\nparameter = \"gust.gradient\"\nvalues = [9, nan]\n");
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = [9, nan]");
     assert!(
         m.contains("`sweep.values[1]`") && m.contains("finite"),
         "{m}"
     );
-    let m = sweep_error("[sweep]\nparameter = \"gust.gradient\"\nvalues = [9, 9.0]\n");
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = [9, 9.0]");
     assert!(
         m.contains("`sweep.values[1]`") && m.contains("repeats"),
         "{m}"
     );
-    let m = sweep_error("[sweep]\nparameter = \"flow.mach\"\nvalues = [1.0]\n");
+    let m = sweep_error("parameter = \"flow.mach\"\nvalues = [1.0]");
     assert!(
         m.contains("`sweep.values[0]`") && m.contains("[0, 1)"),
         "{m}"
     );
-    let m = sweep_error("[sweep]\nparameter = \"flight.airspeed\"\nvalues = [-3]\n");
+    let m = sweep_error("parameter = \"flight.airspeed\"\nvalues = [-3]");
     assert!(m.contains("> 0"), "{m}");
-    let m = sweep_error("[sweep]\nparameter = \"command.frequency_hz\"\nvalues = [1]\n");
+    let m = sweep_error("parameter = \"command.frequency_hz\"\nvalues = [1]");
     assert!(
         m.contains("`sweep.parameter`") && m.contains("kind = \"sine\""),
         "{m}"
     );
-    let m = sweep_error("[sweep]\nparameter = \"gust.gradient\"\nvalues = [9]\nstep = 2\n");
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = [9]\nstep = 2");
     assert!(m.contains("`sweep`") && m.contains("step"), "{m}");
-    let m = sweep_error("[sweep]\nparameter = \"gust.gradient\"\nvalues = \"9\"\n");
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = \"9\"");
     assert!(m.contains("`sweep`"), "{m}");
 }
 
@@ -320,7 +326,7 @@ fn shards_and_case_names() {
     // --shard without a sweep is refused.
     let dir = common::temp_dir("sweep", "noshard");
     let file = dir.join("plain.toml");
-    std::fs::write(&file, section("")).unwrap();
+    std::fs::write(&file, section().text()).unwrap();
     let (ok, _, stderr) = doublet(&["run", file.to_str().unwrap(), "--shard", "0/2"]);
     assert!(!ok);
     assert!(stderr.contains("no [sweep] table"), "{stderr}");

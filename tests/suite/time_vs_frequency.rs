@@ -23,7 +23,7 @@ use doublet::run::simulate;
 use doublet::scenario::parse;
 use doublet::sim::gust::Gust;
 
-use crate::common::Edit;
+use crate::common::Case;
 
 /// The bundled `bact_section_gust` (8 x 20 elements per half wing, Roger fit with 4 lags
 /// over k <= 2, as bundled), with three changes: structural damping raised from 2 % to 8 %
@@ -31,24 +31,21 @@ use crate::common::Edit;
 /// at 0.42 1/s and would need a 16 s record), the duration set to the record, 4.096 s, and a
 /// time step of 50 µs (see the test's documentation).
 fn scenario_text() -> String {
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/bact_section_gust.toml"),
-    )
-    .unwrap();
-    let mut out = text.clone();
-    for (from, to) in [
-        ("plunge_damping_ratio = 0.02", "plunge_damping_ratio = 0.08"),
-        ("pitch_damping_ratio = 0.02", "pitch_damping_ratio = 0.08"),
-        ("duration = 1.5 ", "duration = 4.096 "),
-        ("time_step = 0.0005 ", "time_step = 0.00005 "),
+    let mut case = Case::bundled("bact_section_gust");
+    for (key, from, to) in [
+        ("structure.plunge_damping_ratio", 0.02, 0.08),
+        ("structure.pitch_damping_ratio", 0.02, 0.08),
+        ("simulation.duration", 1.5, 4.096),
+        ("simulation.time_step", 0.0005, 0.00005),
     ] {
-        assert!(
-            out.contains(from),
-            "the bundled scenario changed: no `{from}`"
+        assert_eq!(
+            case.get(key).as_float(),
+            Some(from),
+            "the bundled scenario changed: `{key}`"
         );
-        out = out.edit(from, to);
+        case = case.set(key, to);
     }
-    out
+    case.text()
 }
 
 /// In-place radix-2 FFT, X[n] = Σ_m x[m] exp(sign 2πi n m / N) (no normalisation),

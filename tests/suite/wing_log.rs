@@ -9,7 +9,7 @@ use doublet::log::wing::{frame_steps, frames, pressure_colour};
 use doublet::run::simulate;
 use doublet::scenario::{self, Scenario};
 
-use crate::common::Edit;
+use crate::common::Case;
 
 fn bundled() -> Scenario {
     scenario::load(Path::new("scenarios/bact_section_gust.toml")).unwrap()
@@ -98,16 +98,17 @@ fn element_pressures_integrate_to_the_lift_output() {
 /// the steady DPM pressures of the flap mode times q∞ δ: the fit is exact at k = 0.
 #[test]
 fn held_flap_settles_on_the_steady_dpm_pressures() {
-    let text = std::fs::read_to_string("scenarios/bact_section_gust.toml")
-        .unwrap()
-        .edit("plunge_frequency = 3.33", "plunge_frequency = 400.0")
-        .edit("pitch_frequency = 5.20", "pitch_frequency = 600.0")
-        .edit("plunge_damping_ratio = 0.02", "plunge_damping_ratio = 0.7")
-        .edit("pitch_damping_ratio = 0.02", "pitch_damping_ratio = 0.7")
-        .edit(
-            "[gust]\nkind = \"one_minus_cosine\"\ngradient = 9.0             # H, m (the shortest CS-25 gust: 2H/U = 0.18 s)\nalleviation_factor = 1.0   # F_g; the amplitude U_ds follows CS 25.341(a)(4) at [flight] altitude\n",
-            "[[command]]\nsurface = \"flap\"\nkind = \"step\"\namplitude = 0.01\nstart = 0.0\n",
-        );
+    let text = Case::bundled("bact_section_gust")
+        .set("structure.plunge_frequency", 400.0)
+        .set("structure.pitch_frequency", 600.0)
+        .set("structure.plunge_damping_ratio", 0.7)
+        .set("structure.pitch_damping_ratio", 0.7)
+        .remove("gust")
+        .push(
+            "command",
+            "surface = \"flap\"\nkind = \"step\"\namplitude = 0.01\nstart = 0.0",
+        )
+        .text();
     assert!(text.contains("[[command]]"), "the scenario edit applied");
     let s = scenario::parse(&text, Path::new("scenarios/flap_hold.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
@@ -201,16 +202,18 @@ fn drawn_deflection_follows_the_structural_states() {
 fn frames_are_decimated_at_the_set_rate() {
     assert_eq!(frame_steps(3001, 0.0005, 30.0)[..3], [0, 67, 134]);
     assert_eq!(frame_steps(5, 0.1, 100.0), vec![0, 1, 2, 3, 4]);
-    let text = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap()
-        + "\n[log]\nwing_frame_rate = 10.0\n";
+    let text = Case::bundled("bact_section_gust")
+        .add_table("log", "wing_frame_rate = 10.0")
+        .text();
     let s = scenario::parse(&text, Path::new("scenarios/rate.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
     let wing = frames(&s, &result).unwrap().unwrap();
     // 1.5 s at 10 frames/s: every 200 steps from 0 -> 16 frames.
     assert_eq!(wing.frames.len(), 16);
     assert!(wing.frames.windows(2).all(|w| w[1].step - w[0].step == 200));
-    let off = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap()
-        + "\n[log]\nwing = false\n";
+    let off = Case::bundled("bact_section_gust")
+        .add_table("log", "wing = false")
+        .text();
     let s = scenario::parse(&off, Path::new("scenarios/off.toml")).unwrap();
     let result = simulate(&s, false, &AtomicBool::new(false)).unwrap();
     assert!(frames(&s, &result).unwrap().is_none());
@@ -222,16 +225,17 @@ fn frames_are_decimated_at_the_set_rate() {
 
 #[test]
 fn bad_log_settings_are_named() {
-    let base = std::fs::read_to_string("scenarios/bact_section_gust.toml").unwrap();
-    for (extra, needle) in [
-        ("[log]\nwing_frame_rate = 0.0\n", "log.wing_frame_rate"),
+    for (log, needle) in [
+        ("wing_frame_rate = 0.0", "log.wing_frame_rate"),
         (
-            "[log]\nwing_frame_rate = 5000.0\n",
+            "wing_frame_rate = 5000.0",
             "at most one frame per time step",
         ),
-        ("[log]\nwing_rate = 5.0\n", "wing_rate"),
+        ("wing_rate = 5.0", "wing_rate"),
     ] {
-        let text = format!("{base}\n{extra}");
+        let text = Case::bundled("bact_section_gust")
+            .add_table("log", log)
+            .text();
         let err = scenario::parse(&text, Path::new("scenarios/bad.toml")).unwrap_err();
         let msg = err.to_string();
         assert!(msg.contains("bad.toml") && msg.contains(needle), "{msg}");
