@@ -11,6 +11,9 @@ use super::{
     Checked, MAX_ELEMENTS, MAX_REDUCED_FREQUENCY, MIN_DIVISION_GAP, MIN_LENGTH, Validator,
 };
 
+/// The kinds of `[[aero.mode]]`.
+const MODE_KINDS: [&str; 5] = ["heave", "pitch", "control", "gust", "tabulated"];
+
 impl Validator<'_> {
     /// `[[surface]]`: the surfaces (lengths over `b`), distinct names, the element limit.
     pub(super) fn mesh(&self, input: &[SurfaceInput], b: f64) -> Checked<Mesh> {
@@ -359,6 +362,47 @@ impl Validator<'_> {
         controls: &[ControlSurface],
         b: f64,
     ) -> Checked<Mode> {
+        self.mode_keys(key, m)?;
+        let kind = match m.kind.as_str() {
+            "heave" => ModeKind::Heave,
+            "pitch" => {
+                let Some(axis) = m.axis_x else {
+                    return Err(self.error(
+                        format!("{key}.axis_x"),
+                        "missing: a pitch mode needs its axis x",
+                    ));
+                };
+                ModeKind::Pitch {
+                    axis_x: self.length(&format!("{key}.axis_x"), axis, b)?,
+                }
+            }
+            "control" => ModeKind::Control {
+                control_surface: self.mode_surface(key, m, controls)?,
+            },
+            "gust" => ModeKind::Gust {
+                x_gust: self.length(&format!("{key}.x_gust"), m.x_gust.unwrap_or(0.0), b)?,
+            },
+            _ => self.tabulated_mode(key, m, mesh, b)?,
+        };
+        Ok(Mode {
+            name: m.name.clone(),
+            kind,
+        })
+    }
+
+    /// A known kind, and no key of another kind.
+    fn mode_keys(&self, key: &str, m: &ModeInput) -> Checked<()> {
+        if !MODE_KINDS.contains(&m.kind.as_str()) {
+            // Checked first: a misspelt kind is the error, not the keys that go with it.
+            return Err(self.error(
+                format!("{key}.kind"),
+                format!(
+                    "unknown kind `{}`; allowed: {}",
+                    m.kind,
+                    MODE_KINDS.join(", ")
+                ),
+            ));
+        }
         let not_for = |field: &str, present: bool| -> Checked<()> {
             if present {
                 Err(self.error(
@@ -369,14 +413,6 @@ impl Validator<'_> {
                 Ok(())
             }
         };
-        const KINDS: [&str; 5] = ["heave", "pitch", "control", "gust", "tabulated"];
-        if !KINDS.contains(&m.kind.as_str()) {
-            // Checked first: a misspelt kind is the error, not the keys that go with it.
-            return Err(self.error(
-                format!("{key}.kind"),
-                format!("unknown kind `{}`; allowed: {}", m.kind, KINDS.join(", ")),
-            ));
-        }
         if m.kind != "pitch" {
             not_for("axis_x", m.axis_x.is_some())?;
         }
@@ -391,89 +427,75 @@ impl Validator<'_> {
             not_for("slope_upwash", m.slope_upwash.is_some())?;
             not_for("h_doublet", m.h_doublet.is_some())?;
         }
-        let kind = match m.kind.as_str() {
-            "heave" => ModeKind::Heave,
-            "pitch" => {
-                let Some(axis) = m.axis_x else {
-                    return Err(self.error(
-                        format!("{key}.axis_x"),
-                        "missing: a pitch mode needs its axis x",
-                    ));
-                };
-                ModeKind::Pitch {
-                    axis_x: self.length(&format!("{key}.axis_x"), axis, b)?,
-                }
-            }
-            "control" => {
-                let Some(name) = &m.surface else {
-                    return Err(self.error(
-                        format!("{key}.surface"),
-                        "missing: name the [[control_surface]] to rotate",
-                    ));
-                };
-                let Some(c) = controls.iter().position(|c| &c.name == name) else {
-                    let known: Vec<_> = controls.iter().map(|c| format!("`{}`", c.name)).collect();
-                    return Err(self.error(
-                        format!("{key}.surface"),
-                        format!(
-                            "unknown control surface `{name}`; defined: {}",
-                            if known.is_empty() {
-                                "none".into()
-                            } else {
-                                known.join(", ")
-                            }
-                        ),
-                    ));
-                };
-                ModeKind::Control { control_surface: c }
-            }
-            "gust" => ModeKind::Gust {
-                x_gust: self.length(&format!("{key}.x_gust"), m.x_gust.unwrap_or(0.0), b)?,
-            },
-            "tabulated" => {
-                let n = mesh.n_primary;
-                // `length`: h over b; otherwise a dimensionless slope.
-                let get = |field: &str, v: &Option<Vec<f64>>, length: bool| -> Checked<Vec<f64>> {
-                    let k = format!("{key}.{field}");
-                    let Some(v) = v else {
-                        return Err(self.error(k, format!("missing: {n} values, one per element")));
-                    };
-                    if v.len() != n {
-                        return Err(self.error(
-                            k,
-                            format!(
-                                "needs {n} values (one per primary element), got {}",
-                                v.len()
-                            ),
-                        ));
-                    }
-                    v.iter()
-                        .map(|&x| {
-                            if length {
-                                self.length(&k, x, b)
-                            } else {
-                                self.amplitude(&k, x)
-                            }
-                        })
-                        .collect()
-                };
-                ModeKind::Tabulated {
-                    // h is a length (over b); the slope ∂h/∂x is dimensionless.
-                    h_upwash: get("h_upwash", &m.h_upwash, true)?,
-                    slope_upwash: get("slope_upwash", &m.slope_upwash, false)?,
-                    h_doublet: get("h_doublet", &m.h_doublet, true)?,
-                }
-            }
-            other => {
+        Ok(())
+    }
+
+    /// The control surface a `control` mode rotates.
+    fn mode_surface(
+        &self,
+        key: &str,
+        m: &ModeInput,
+        controls: &[ControlSurface],
+    ) -> Checked<usize> {
+        let Some(name) = &m.surface else {
+            return Err(self.error(
+                format!("{key}.surface"),
+                "missing: name the [[control_surface]] to rotate",
+            ));
+        };
+        controls
+            .iter()
+            .position(|c| &c.name == name)
+            .ok_or_else(|| {
+                let known: Vec<_> = controls.iter().map(|c| format!("`{}`", c.name)).collect();
+                self.error(
+                    format!("{key}.surface"),
+                    format!(
+                        "unknown control surface `{name}`; defined: {}",
+                        if known.is_empty() {
+                            "none".into()
+                        } else {
+                            known.join(", ")
+                        }
+                    ),
+                )
+            })
+    }
+
+    /// A `tabulated` mode: h and its slope at the upwash points, h at the doublet points, one
+    /// value per primary element.
+    fn tabulated_mode(&self, key: &str, m: &ModeInput, mesh: &Mesh, b: f64) -> Checked<ModeKind> {
+        let n = mesh.n_primary;
+        // `length`: h over b; otherwise a dimensionless slope.
+        let get = |field: &str, v: &Option<Vec<f64>>, length: bool| -> Checked<Vec<f64>> {
+            let k = format!("{key}.{field}");
+            let Some(v) = v else {
+                return Err(self.error(k, format!("missing: {n} values, one per element")));
+            };
+            if v.len() != n {
                 return Err(self.error(
-                    format!("{key}.kind"),
-                    format!("unknown kind `{other}`; allowed: {}", KINDS.join(", ")),
+                    k,
+                    format!(
+                        "needs {n} values (one per primary element), got {}",
+                        v.len()
+                    ),
                 ));
             }
+            v.iter()
+                .map(|&x| {
+                    if length {
+                        self.length(&k, x, b)
+                    } else {
+                        self.amplitude(&k, x)
+                    }
+                })
+                .collect()
         };
-        Ok(Mode {
-            name: m.name.clone(),
-            kind,
+        Ok(ModeKind::Tabulated {
+            // h is a length (over b); the slope ∂h/∂x is dimensionless.
+            h_upwash: get("h_upwash", &m.h_upwash, true)?,
+            slope_upwash: get("slope_upwash", &m.slope_upwash, false)?,
+            h_doublet: get("h_doublet", &m.h_doublet, true)?,
         })
     }
 }

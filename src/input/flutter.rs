@@ -1,12 +1,38 @@
 //! `[flutter]`: airspeeds, method and k list.
 
+use crate::flutter::{FlutterSettings, MAX_AIRSPEEDS, Method};
+
 use super::file::FlutterInput;
 use super::{Checked, MAX_REDUCED_FREQUENCY, Validator};
 
 impl Validator<'_> {
     /// `[flutter]`: airspeeds (a list, or a range and a count), method and GAF k samples.
-    pub(super) fn flutter(&self, f: &FlutterInput) -> Checked<crate::flutter::FlutterSettings> {
-        use crate::flutter::{FlutterSettings, MAX_AIRSPEEDS, Method};
+    pub(super) fn flutter(&self, f: &FlutterInput) -> Checked<FlutterSettings> {
+        let airspeeds = self.flutter_airspeeds(f)?;
+        let method = match f.method.as_deref() {
+            None | Some("both") => Method::Both,
+            Some("eigen") => Method::Eigen,
+            Some("pk") => Method::Pk,
+            Some(other) => {
+                return Err(self.error(
+                    "flutter.method",
+                    format!("unknown method `{other}`; allowed: \"both\", \"eigen\", \"pk\""),
+                ));
+            }
+        };
+        let k = match &f.k {
+            Some(ks) => Some(self.flutter_k(ks)?),
+            None => None,
+        };
+        Ok(FlutterSettings {
+            airspeeds,
+            method,
+            k,
+        })
+    }
+
+    /// The airspeeds: a list, or a range and a count; finite, > 0, increasing.
+    fn flutter_airspeeds(&self, f: &FlutterInput) -> Checked<Vec<f64>> {
         let airspeeds = match (&f.airspeeds, &f.airspeed_range, f.n_airspeeds) {
             (Some(_), Some(_), _) | (Some(_), None, Some(_)) => {
                 return Err(self.error(
@@ -100,45 +126,29 @@ impl Validator<'_> {
                 ));
             }
         }
-        let method = match f.method.as_deref() {
-            None | Some("both") => Method::Both,
-            Some("eigen") => Method::Eigen,
-            Some("pk") => Method::Pk,
-            Some(other) => {
+        Ok(airspeeds)
+    }
+
+    /// `[flutter] k`: the p-k method's own k samples, sorted, at least 2 above 0.
+    fn flutter_k(&self, ks: &[f64]) -> Checked<Vec<f64>> {
+        let mut ks = ks.to_vec();
+        for &k in &ks {
+            self.finite("flutter.k", k)?;
+            if !(0.0..=MAX_REDUCED_FREQUENCY).contains(&k) {
                 return Err(self.error(
-                    "flutter.method",
-                    format!("unknown method `{other}`; allowed: \"both\", \"eigen\", \"pk\""),
+                    "flutter.k",
+                    format!("reduced frequencies must be in [0, {MAX_REDUCED_FREQUENCY}], got {k}"),
                 ));
             }
-        };
-        let k = match &f.k {
-            Some(ks) => {
-                let mut ks = ks.clone();
-                for &k in &ks {
-                    self.finite("flutter.k", k)?;
-                    if !(0.0..=MAX_REDUCED_FREQUENCY).contains(&k) {
-                        return Err(self.error(
-                            "flutter.k",
-                            format!("reduced frequencies must be in [0, {MAX_REDUCED_FREQUENCY}], got {k}"),
-                        ));
-                    }
-                }
-                ks.sort_by(f64::total_cmp);
-                ks.dedup();
-                if ks.iter().filter(|k| **k > 0.0).count() < 2 {
-                    return Err(self.error(
-                        "flutter.k",
-                        "give at least 2 distinct reduced frequencies > 0",
-                    ));
-                }
-                Some(ks)
-            }
-            None => None,
-        };
-        Ok(FlutterSettings {
-            airspeeds,
-            method,
-            k,
-        })
+        }
+        ks.sort_by(f64::total_cmp);
+        ks.dedup();
+        if ks.iter().filter(|k| **k > 0.0).count() < 2 {
+            return Err(self.error(
+                "flutter.k",
+                "give at least 2 distinct reduced frequencies > 0",
+            ));
+        }
+        Ok(ks)
     }
 }

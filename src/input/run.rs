@@ -5,6 +5,7 @@ use std::path::Path;
 
 use crate::pipeline::{DEFAULT_WING_FRAME_RATE, LogSettings, RunSetup};
 use crate::sim::command::{Command, CommandError, CommandInput};
+use crate::sim::gust::{Gust, GustInput};
 use crate::statespace::Plant;
 use crate::statespace::feedback::GainFile;
 use crate::statespace::{Actuator, Flight};
@@ -48,25 +49,11 @@ impl Validator<'_> {
             || input.log.is_some()
             || input.sweep.is_some();
         if !asks_for_run {
-            // Not a run: what `doublet run` would miss, checking an airspeed that is given.
-            let missing = match f.airspeed {
-                Some(u) => {
-                    self.airspeed(u)?;
-                    (
-                        "simulation".to_string(),
-                        "missing: [simulation] with duration and time_step (s)".to_string(),
-                    )
-                }
-                None => (
-                    "flight.airspeed".to_string(),
-                    format!(
-                        "missing: the true airspeed ({} TAS) of the run, and [simulation] with \
-                         duration and time_step (s)",
-                        self.units.speed()
-                    ),
-                ),
-            };
-            return Ok((Some(density), None, Some(missing)));
+            return Ok((
+                Some(density),
+                None,
+                Some(self.what_a_run_misses(f.airspeed)?),
+            ));
         }
         let Some(airspeed) = f.airspeed else {
             return Err(self.error(
@@ -85,14 +72,71 @@ impl Validator<'_> {
                 "missing: a run needs [simulation] with duration and time_step (s)",
             ));
         };
-        let duration = self.finite("simulation.duration", sim.duration)?;
+        let (duration, time_step) = self.time_grid(sim.duration, sim.time_step)?;
+        let gust_start_time = self.finite(
+            "simulation.gust_start_time",
+            sim.gust_start_time.unwrap_or(0.0),
+        )?;
+        let gust = match &input.gust {
+            Some(g) => Some(self.gust(g, altitude)?),
+            None => None,
+        };
+        let commands = self.commands(&input.command, &plant.actuators)?;
+        let feedback = match &input.feedback {
+            Some(f) => Some(self.feedback(&f.gain_file)?),
+            None => None,
+        };
+        let log = self.log(input.log.as_ref(), time_step)?;
+        let run = RunSetup {
+            flight: Flight {
+                airspeed,
+                density,
+                altitude,
+            },
+            duration,
+            time_step,
+            gust_start_time,
+            gust,
+            commands,
+            feedback,
+            log,
+        };
+        Ok((Some(density), Some(run), None))
+    }
+
+    /// What `doublet run` would miss in a file that asks for no run (key, message), checking
+    /// an airspeed that is given.
+    fn what_a_run_misses(&self, airspeed: Option<f64>) -> Checked<(String, String)> {
+        Ok(match airspeed {
+            Some(u) => {
+                self.airspeed(u)?;
+                (
+                    "simulation".to_string(),
+                    "missing: [simulation] with duration and time_step (s)".to_string(),
+                )
+            }
+            None => (
+                "flight.airspeed".to_string(),
+                format!(
+                    "missing: the true airspeed ({} TAS) of the run, and [simulation] with \
+                     duration and time_step (s)",
+                    self.units.speed()
+                ),
+            ),
+        })
+    }
+
+    /// `[simulation] duration` and `time_step` (s): positive, the step within the duration,
+    /// at most [`MAX_TIME_STEPS`] steps.
+    fn time_grid(&self, duration: f64, time_step: f64) -> Checked<(f64, f64)> {
+        let duration = self.finite("simulation.duration", duration)?;
         if !(duration > 0.0) {
             return Err(self.error(
                 "simulation.duration",
                 format!("must be > 0 (s), got {duration}"),
             ));
         }
-        let time_step = self.finite("simulation.time_step", sim.time_step)?;
+        let time_step = self.finite("simulation.time_step", time_step)?;
         if !(time_step > 0.0) {
             return Err(self.error(
                 "simulation.time_step",
@@ -114,50 +158,26 @@ impl Validator<'_> {
                 ),
             ));
         }
-        let gust_start_time = self.finite(
-            "simulation.gust_start_time",
-            sim.gust_start_time.unwrap_or(0.0),
-        )?;
-        let gust = match &input.gust {
-            Some(g) => {
-                let mut g = g.clone();
-                // The CS-25 design velocity takes [flight] altitude unless [gust] gives one.
-                if g.kind == "one_minus_cosine" && g.amplitude.is_none() && g.altitude.is_none() {
-                    g.altitude = Some(altitude);
-                }
-                let gust = g
-                    .validate_in("gust", self.units.metre())
-                    .map_err(|e| self.error(e.key, e.message))?;
-                Some(gust)
-            }
-            None => None,
-        };
-        let commands = self.commands(&input.command, &plant.actuators)?;
-        let feedback = match &input.feedback {
-            Some(f) => {
-                let dir = self.file.parent().unwrap_or(Path::new("."));
-                let path = crate::files::resolve_inside(dir, &f.gain_file)
-                    .map_err(|m| self.error("feedback.gain_file", m))?;
-                Some(GainFile::read(&path).map_err(|m| self.error("feedback.gain_file", m))?)
-            }
-            None => None,
-        };
-        let log = self.log(input.log.as_ref(), time_step)?;
-        let run = RunSetup {
-            flight: Flight {
-                airspeed,
-                density,
-                altitude,
-            },
-            duration,
-            time_step,
-            gust_start_time,
-            gust,
-            commands,
-            feedback,
-            log,
-        };
-        Ok((Some(density), Some(run), None))
+        Ok((duration, time_step))
+    }
+
+    /// `[gust]`; the CS-25 design velocity takes `[flight] altitude` unless the gust gives
+    /// one.
+    fn gust(&self, input: &GustInput, altitude: f64) -> Checked<Gust> {
+        let mut g = input.clone();
+        if g.kind == "one_minus_cosine" && g.amplitude.is_none() && g.altitude.is_none() {
+            g.altitude = Some(altitude);
+        }
+        g.validate_in("gust", self.units.metre())
+            .map_err(|e| self.error(e.key, e.message))
+    }
+
+    /// `[feedback] gain_file`, inside the scenario's folder.
+    fn feedback(&self, gain_file: &str) -> Checked<GainFile> {
+        let dir = self.file.parent().unwrap_or(Path::new("."));
+        let path = crate::files::resolve_inside(dir, gain_file)
+            .map_err(|m| self.error("feedback.gain_file", m))?;
+        GainFile::read(&path).map_err(|m| self.error("feedback.gain_file", m))
     }
 
     /// A true airspeed: finite and > 0.

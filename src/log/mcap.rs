@@ -296,29 +296,52 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         .emit_summary_records(true)
         .emit_summary_offsets(true);
     let mut writer = Writer::with_options(w, options)?;
-
     let topics = topic_fields(result);
-    let mut channels = Vec::new();
-    for (topic, fields) in &topics {
-        let schema = serde_json::to_vec(&topic_schema(topic, fields))?;
-        let schema_id = writer.add_schema(
-            &format!("doublet{}", topic.replace('/', ".")),
-            "jsonschema",
-            &schema,
-        )?;
-        let units: Map<String, Value> = fields
-            .iter()
-            .map(|f| (f.field.clone(), json!(f.unit)))
-            .collect();
-        let mut meta = BTreeMap::new();
-        meta.insert("units".to_string(), Value::Object(units).to_string());
-        channels.push(writer.add_channel(schema_id, topic, "json", &meta)?);
-    }
-    let log_schema = serde_json::to_vec(&foxglove_log_schema())?;
-    let log_schema_id = writer.add_schema("foxglove.Log", "jsonschema", &log_schema)?;
-    let events_channel = writer.add_channel(log_schema_id, EVENTS, "json", &BTreeMap::new())?;
-    let wing_channels = match wing {
-        Some(_) => {
+    let channels = Channels::add(&mut writer, &topics, wing.is_some())?;
+    write_messages(&mut writer, &channels, &topics, case, result, wing)?;
+    write_metadata(&mut writer, case, result)?;
+    attach_inputs(&mut writer, case, model_json)?;
+    // Drop would swallow the error: finish explicitly and check it.
+    writer
+        .finish()
+        .map_err(|e| OutputError::encode(format!("cannot finish the MCAP file: {e}")))?;
+    Ok(writer.into_inner())
+}
+
+/// The channel ids: one per topic of [`topic_fields`], the events, and the wing's scene and
+/// transform when the wing is logged.
+struct Channels {
+    topics: Vec<u16>,
+    events: u16,
+    wing: Option<(u16, u16)>,
+}
+
+impl Channels {
+    fn add<W: std::io::Write + std::io::Seek>(
+        writer: &mut Writer<W>,
+        topics: &[(&'static str, Vec<Field>)],
+        wing: bool,
+    ) -> Result<Channels, OutputError> {
+        let mut ids = Vec::new();
+        for (topic, fields) in topics {
+            let schema = serde_json::to_vec(&topic_schema(topic, fields))?;
+            let schema_id = writer.add_schema(
+                &format!("doublet{}", topic.replace('/', ".")),
+                "jsonschema",
+                &schema,
+            )?;
+            let units: Map<String, Value> = fields
+                .iter()
+                .map(|f| (f.field.clone(), json!(f.unit)))
+                .collect();
+            let mut meta = BTreeMap::new();
+            meta.insert("units".to_string(), Value::Object(units).to_string());
+            ids.push(writer.add_channel(schema_id, topic, "json", &meta)?);
+        }
+        let log_schema = serde_json::to_vec(&foxglove_log_schema())?;
+        let log_schema_id = writer.add_schema("foxglove.Log", "jsonschema", &log_schema)?;
+        let events = writer.add_channel(log_schema_id, EVENTS, "json", &BTreeMap::new())?;
+        let wing = if wing {
             let scene = serde_json::to_vec(&scene_update_schema())?;
             let scene_id = writer.add_schema("foxglove.SceneUpdate", "jsonschema", &scene)?;
             let tf = serde_json::to_vec(&frame_transform_schema())?;
@@ -327,14 +350,49 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
                 writer.add_channel(scene_id, WING, "json", &BTreeMap::new())?,
                 writer.add_channel(tf_id, TF, "json", &BTreeMap::new())?,
             ))
-        }
-        None => None,
-    };
-    let mut next_frame = 0;
+        } else {
+            None
+        };
+        Ok(Channels {
+            topics: ids,
+            events,
+            wing,
+        })
+    }
+}
 
+/// One JSON message on `channel`, logged and published at `time` (ns).
+fn write_json<W: std::io::Write + std::io::Seek>(
+    writer: &mut Writer<W>,
+    channel: u16,
+    sequence: u32,
+    time: u64,
+    message: &Value,
+) -> Result<(), OutputError> {
+    writer.write_to_known_channel(
+        &MessageHeader {
+            channel_id: channel,
+            sequence,
+            log_time: time,
+            publish_time: time,
+        },
+        &serde_json::to_vec(message)?,
+    )?;
+    Ok(())
+}
+
+/// Every time step's messages in time order: the events due by then, one message per topic,
+/// and the wing frame of the step when there is one.
+fn write_messages<W: std::io::Write + std::io::Seek>(
+    writer: &mut Writer<W>,
+    channels: &Channels,
+    topics: &[(&'static str, Vec<Field>)],
+    case: &Case,
+    result: &RunResult,
+    wing: Option<&WingFrames>,
+) -> Result<(), OutputError> {
     let events = events(case, result);
-    let mut next_event = 0;
-    let mut event_seq = 0u32;
+    let (mut next_event, mut event_seq) = (0, 0u32);
     let mut write_event = |writer: &mut Writer<W>, e: &Event| -> Result<(), OutputError> {
         let msg = json!({
             "timestamp": {"sec": e.time / 1_000_000_000, "nsec": e.time % 1_000_000_000},
@@ -344,65 +402,49 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
             "file": case.file.display().to_string(),
             "line": 0,
         });
-        writer.write_to_known_channel(
-            &MessageHeader {
-                channel_id: events_channel,
-                sequence: event_seq,
-                log_time: e.time,
-                publish_time: e.time,
-            },
-            &serde_json::to_vec(&msg)?,
-        )?;
+        write_json(writer, channels.events, event_seq, e.time, &msg)?;
         event_seq += 1;
         Ok(())
     };
+    let mut next_frame = 0;
     for (k, t) in result.times.iter().enumerate() {
         let time = nanos(*t);
         while next_event < events.len() && events[next_event].time <= time {
-            write_event(&mut writer, &events[next_event])?;
+            write_event(writer, &events[next_event])?;
             next_event += 1;
         }
-        for ((_, fields), channel) in topics.iter().zip(&channels) {
+        for ((_, fields), channel) in topics.iter().zip(&channels.topics) {
             let mut obj = Map::new();
             for f in fields {
                 obj.insert(f.field.clone(), json!(f.value(result, k)));
             }
-            writer.write_to_known_channel(
-                &MessageHeader {
-                    channel_id: *channel,
-                    sequence: k as u32,
-                    log_time: time,
-                    publish_time: time,
-                },
-                &serde_json::to_vec(&Value::Object(obj))?,
-            )?;
+            write_json(writer, *channel, k as u32, time, &Value::Object(obj))?;
         }
-        if let (Some(w), Some((scene, tf))) = (wing, wing_channels) {
-            if let Some(frame) = w.frames.get(next_frame).filter(|f| f.step == k) {
-                for (channel, msg) in [(tf, frame_transform(time)), (scene, scene_update(w, frame))]
-                {
-                    writer.write_to_known_channel(
-                        &MessageHeader {
-                            channel_id: channel,
-                            sequence: next_frame as u32,
-                            log_time: time,
-                            publish_time: time,
-                        },
-                        &serde_json::to_vec(&msg)?,
-                    )?;
-                }
-                next_frame += 1;
+        let (Some(w), Some((scene, tf))) = (wing, channels.wing) else {
+            continue;
+        };
+        if let Some(frame) = w.frames.get(next_frame).filter(|f| f.step == k) {
+            for (channel, msg) in [(tf, frame_transform(time)), (scene, scene_update(w, frame))] {
+                write_json(writer, channel, next_frame as u32, time, &msg)?;
             }
+            next_frame += 1;
         }
     }
     for e in &events[next_event..] {
-        write_event(&mut writer, e)?;
+        write_event(writer, e)?;
     }
+    Ok(())
+}
 
-    let setup = case.run.as_ref();
+/// The metadata records `flight_condition` and `run_settings` (values as text, units named).
+fn write_metadata<W: std::io::Write + std::io::Seek>(
+    writer: &mut Writer<W>,
+    case: &Case,
+    result: &RunResult,
+) -> Result<(), OutputError> {
     let mut flight = BTreeMap::new();
     let mut settings = BTreeMap::new();
-    if let Some(s) = setup {
+    if let Some(s) = &case.run {
         flight.insert("airspeed".into(), s.flight.airspeed.to_string());
         flight.insert("density".into(), s.flight.density.to_string());
         flight.insert("altitude".into(), s.flight.altitude.to_string());
@@ -446,7 +488,15 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         name: "run_settings".into(),
         metadata: settings,
     })?;
+    Ok(())
+}
 
+/// The scenario file (when it exists) and model.json as attachments.
+fn attach_inputs<W: std::io::Write + std::io::Seek>(
+    writer: &mut Writer<W>,
+    case: &Case,
+    model_json: &str,
+) -> Result<(), OutputError> {
     let now = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos() as u64)
@@ -471,10 +521,5 @@ pub fn write_to<W: std::io::Write + std::io::Seek>(
         media_type: "application/json".into(),
         data: Cow::Borrowed(model_json.as_bytes()),
     })?;
-
-    // Drop would swallow the error: finish explicitly and check it.
-    writer
-        .finish()
-        .map_err(|e| OutputError::encode(format!("cannot finish the MCAP file: {e}")))?;
-    Ok(writer.into_inner())
+    Ok(())
 }
