@@ -4,8 +4,9 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::bail;
-use doublet::export::{Export, Format, Truncation};
+use doublet::export::{Export, Truncation};
 use doublet::input;
+use doublet::output::export::Format;
 
 /// `--format`.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]

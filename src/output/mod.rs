@@ -1,9 +1,10 @@
 //! What the commands write and print, from results computed elsewhere: the JSON contracts,
 //! the readable tables and the SVG plots of `doublet aero` ([`aero`]), `doublet fit`
 //! ([`fit`]) and `doublet flutter` ([`flutter`]), the files of a `doublet run` ([`run`]) and
-//! the summary of a sweep ([`sweep`]). Nothing here solves anything.
+//! the summary of a sweep ([`sweep`]) and the model files of `doublet export` ([`export`]). Nothing here solves anything.
 
 pub mod aero;
+pub mod export;
 pub mod fit;
 pub mod flutter;
 pub mod run;

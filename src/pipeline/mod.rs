@@ -27,9 +27,9 @@ use crate::progress::Progress;
 use crate::rfa::{self, Samples, settings::RfaSettings};
 use crate::sim::command::Command;
 use crate::sim::gust::Gust;
+use crate::sim::gust_filter::with_turbulence;
 use crate::sim::turbulence::{dryden_filter, von_karman_filter};
 use crate::statespace::feedback::GainFile;
-use crate::statespace::gust_filter::with_turbulence;
 use crate::statespace::{self, Flight, Plant, StateSpace};
 use crate::units::UnitSystem;
 

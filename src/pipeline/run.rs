@@ -29,7 +29,7 @@ pub fn isa_speed_of_sound(altitude: f64) -> f64 {
 /// is s = U (t - t0), so w' = U dw/ds and w'' = U² d²w/ds² (exact derivatives of the shape).
 ///
 /// Under continuous turbulence the model's first input is the white noise instead
-/// ([`crate::statespace::gust_filter`]): see [`turbulence_inputs_at`].
+/// ([`crate::sim::gust_filter`]): see [`turbulence_inputs_at`].
 pub fn inputs_at(plant: &Plant, setup: &RunSetup, t: f64) -> DVector<f64> {
     let u = setup.flight.airspeed;
     let s = u * (t - setup.gust_start_time);

@@ -1,8 +1,10 @@
 //! Time simulation: the signals that drive the aeroelastic model ([`gust`], [`turbulence`],
-//! [`command`]) and the integration of its state space ([`integrate`]).
+//! [`command`]; [`gust_filter`] puts the turbulence filter in front of the model) and the
+//! integration of its state space ([`integrate`], [`simulate`]).
 
 pub mod command;
 pub mod gust;
+pub mod gust_filter;
 pub mod integrate;
 pub mod simulate;
 pub mod turbulence;

@@ -29,7 +29,7 @@
 //! δ'' is not finite at a command step, so the A2 δ'' apparent-mass term is left out for it).
 //!
 //! States x = [q, q', lag states, actuator states] (then the turbulence filter's, appended
-//! by [`gust_filter`]; [`feedback`] closes a loop on the commands). Inputs u = [gust.w (m/s), gust.w_dot
+//! by [`crate::sim::gust_filter`]; [`feedback`] closes a loop on the commands). Inputs u = [gust.w (m/s), gust.w_dot
 //! (m/s²), gust.w_ddot (m/s³), command.<surface> (rad) ...]: the gust enters through
 //! ξ_g = w/U, ξ_g' = w'/U, ξ_g'' = w''/U. Outputs: q, q', q'' per coordinate, deflection, rate
 //! (and acceleration, second order) per control surface, acceleration (m/s²) and load-factor
@@ -39,7 +39,6 @@
 //! aerodynamic only (no inertia relief).
 
 pub mod feedback;
-pub mod gust_filter;
 
 use nalgebra::DMatrix;
 

@@ -14,8 +14,9 @@ use doublet::export::reduce::{
     self, balanced_truncation, frequency_response, gramians, lyapunov, lyapunov_residual,
     modal_truncation, sigma_max,
 };
-use doublet::export::{Export, Format, Truncation};
+use doublet::export::{Export, Truncation};
 use doublet::input;
+use doublet::output::export::Format;
 use doublet::pipeline::Case;
 use doublet::progress::Silent;
 use doublet::rfa::Fit;

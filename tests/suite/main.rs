@@ -9,6 +9,7 @@ mod determinism;
 mod export;
 mod flutter;
 mod fuzz_scenario;
+mod gaf_rows;
 mod gla_example;
 mod goland_reference;
 mod gust_inputs;

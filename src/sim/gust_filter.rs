@@ -16,8 +16,8 @@
 
 use nalgebra::DMatrix;
 
-use super::{GUST_INPUTS, Signal, StateSpace};
-use crate::sim::turbulence::ShapingFilter;
+use super::turbulence::ShapingFilter;
+use crate::statespace::{GUST_INPUTS, Signal, StateSpace};
 
 /// Name of the white-noise input.
 pub const NOISE_INPUT: &str = "turbulence.noise";
