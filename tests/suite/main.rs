@@ -17,6 +17,7 @@ mod half_model;
 mod identities;
 mod indicial;
 mod kernel_accuracy;
+mod layering;
 mod mcap_log;
 mod mcap_node;
 mod mcap_python;
