@@ -68,7 +68,7 @@ enum Command {
         #[command(flatten)]
         report: Report,
     },
-    /// Simulate the aeroelastic response in time: GAF sweep over the [rfa] k list, Roger fit,
+    /// Simulate the aeroelastic response in time: GAF over the [rfa] k list, Roger fit,
     /// state space of [structure] + actuators + aerodynamic lags at [flight], then
     /// [simulation] with the [gust] and [[command]] inputs; writes model.json (A, B, C, D),
     /// timeseries.csv and summary.json. Ctrl-C stops early and keeps the time simulated.
@@ -91,7 +91,7 @@ enum Command {
         spawn: bool,
     },
     /// Write the continuous state space of a scenario with a [structure] table for control-law
-    /// design (GAF sweep, Roger fit, state space; no time simulation): A, B, C, D, state, input
+    /// design (GAF over k, Roger fit, state space; no time simulation): A, B, C, D, state, input
     /// and output names and units, flight condition, lags, semichord, Mach and time step, as
     /// model.json (the one `doublet run` writes), model.npz (numpy) or model.mat (MATLAB
     /// level 5); optionally reduced by balanced or modal truncation, with its error bound.

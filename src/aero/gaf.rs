@@ -282,7 +282,7 @@ pub const PARALLEL_K_MAX_UNKNOWNS: usize = 2000;
 
 /// Solves the DPM at every reduced frequency (in parallel for models up to
 /// [`PARALLEL_K_MAX_UNKNOWNS`], one LU each) and forms Q; `progress` counts the frequencies.
-pub fn sweep(model: &AeroModel, ks: &[f64], progress: &dyn Progress) -> GafTable {
+pub fn sample(model: &AeroModel, ks: &[f64], progress: &dyn Progress) -> GafTable {
     let layout = GafLayout::new(model);
     let message = format!("GAF, {} elements", model.mesh.elements.len());
     progress.start(&message, ks.len() as u64, "k");

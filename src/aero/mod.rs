@@ -45,7 +45,7 @@ pub struct FrequencyResult {
 
 impl AeroModel {
     /// Solves every reduced frequency one after another, in the order given (`doublet aero`;
-    /// [`gaf::sweep`] solves them in parallel); `progress` counts them.
+    /// [`gaf::sample`] solves them in parallel); `progress` counts them.
     pub fn solve_frequencies(
         &self,
         reduced_frequencies: &[f64],

@@ -14,7 +14,7 @@ pub fn command(
 ) -> anyhow::Result<()> {
     let case = input::load(file)?;
     case.check_row_names()?;
-    let gaf = doublet::aero::gaf::sweep(
+    let gaf = doublet::aero::gaf::sample(
         &case.model,
         &case.rfa.k_samples(),
         &super::progress::Bars::default(),

@@ -1,5 +1,5 @@
 //! The model for control-law design: the continuous state space x' = A x + B u,
-//! y = C x + D u of a case with a plant ([`crate::pipeline::Case::build_model`]: GAF sweep,
+//! y = C x + D u of a case with a plant ([`crate::pipeline::Case::build_model`]: GAF over k,
 //! Roger fit, assembly; no time simulation), reduced by balanced or modal truncation when
 //! asked ([`reduce`]). [`crate::output::export`] writes it (`doublet export`).
 
@@ -20,7 +20,7 @@ pub struct Export {
 }
 
 impl Export {
-    /// Builds the model of `case` (GAF sweep, fit, state space) and reduces it if asked.
+    /// Builds the model of `case` (GAF over k, fit, state space) and reduces it if asked.
     pub fn build(
         case: &Case,
         method: Option<Truncation>,

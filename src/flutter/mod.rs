@@ -225,7 +225,7 @@ pub fn analyse(
     let rfa_k = case.rfa.k_samples();
     let pk_k = settings.k.clone().unwrap_or_else(|| rfa_k.clone());
     let samples = (settings.method.eigen() || pk_k == rfa_k).then(|| {
-        crate::rfa::Samples::from_gaf(&crate::aero::gaf::sweep(case.model, &rfa_k, progress))
+        crate::rfa::Samples::from_gaf(&crate::aero::gaf::sample(case.model, &rfa_k, progress))
     });
     let fit = match (&samples, settings.method.eigen()) {
         (Some(s), true) => Some(crate::rfa::fit(s, case.rfa).map_err(FlutterError::Fit)?),
@@ -300,7 +300,7 @@ fn solve(
         let samples = match rfa_samples {
             Some(s) if pk_k == rfa_k => s,
             _ => {
-                own = crate::rfa::Samples::from_gaf(&crate::aero::gaf::sweep(
+                own = crate::rfa::Samples::from_gaf(&crate::aero::gaf::sample(
                     case.model, &pk_k, progress,
                 ));
                 for w in &own.warnings {

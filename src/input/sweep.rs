@@ -11,7 +11,7 @@
 //! out), validated exactly like a plain scenario, so a case's results are those of a plain
 //! `doublet run` of that file. `command.frequency_hz` sets `frequency_hz` of every
 //! `[[command]]` of kind "sine". Cases that share the Mach number (every sweep but
-//! `flow.mach`) share one GAF sweep and Roger fit (the fit is in reduced frequency; airspeed,
+//! `flow.mach`) share one GAF table and Roger fit (the fit is in reduced frequency; airspeed,
 //! density, gust and commands enter only the state space and its inputs).
 //!
 //! The fits are made one after the other (the DPM assembly is itself parallel and each holds

@@ -192,7 +192,7 @@ impl Case {
 
     /// Stage 1: the DPM solved at every `[rfa]` k, as generalized aerodynamic forces.
     pub fn gaf(&self, progress: &dyn Progress) -> GafTable {
-        gaf::sweep(&self.model, &self.rfa.k_samples(), progress)
+        gaf::sample(&self.model, &self.rfa.k_samples(), progress)
     }
 
     /// Stage 2: Roger's fit of the GAF table; with the wing logged, also every element's

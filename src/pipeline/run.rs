@@ -162,7 +162,7 @@ impl RunResult {
 impl Case {
     /// Stage 4: the time simulation, on `fit` when given (from [`Case::fit_aero`] of the same
     /// aerodynamic model: cases differing only in flight condition, gust or commands share
-    /// one GAF sweep), else on its own. The loop stops when `stop` becomes true, keeping the
+    /// one GAF table), else on its own. The loop stops when `stop` becomes true, keeping the
     /// samples simulated so far.
     pub fn simulate(
         &self,

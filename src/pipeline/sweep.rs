@@ -1,5 +1,5 @@
 //! A sweep of cases ([`crate::input::sweep`] reads the `[sweep]` table): the cases that share a Mach
-//! number share one GAF sweep and Roger fit (the fit is in reduced frequency; airspeed,
+//! number share one GAF table and Roger fit (the fit is in reduced frequency; airspeed,
 //! density, gust and commands enter only the state space and its inputs). The fits are made
 //! one after the other (the DPM assembly is itself parallel and each holds its AIC matrix);
 //! the time simulations, which need little memory, run in parallel (rayon), each handed to
@@ -122,7 +122,7 @@ pub struct SweepRun {
     pub errors: Vec<String>,
     /// The cases the shard selected.
     pub selected: usize,
-    /// The GAF sweeps and fits made.
+    /// The GAF tables and fits made.
     pub fits: usize,
 }
 

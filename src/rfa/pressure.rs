@@ -66,7 +66,7 @@ fn solution_map(fit: &Fit, lags: &[f64]) -> Result<Vec<(usize, bool, Vec<f64>)>,
         .collect()
 }
 
-/// Fits `pressure[k][column][element]` (the GAF sweep's Δp/q, k in the order of the fit's
+/// Fits `pressure[k][column][element]` (the GAF table's Δp/q, k in the order of the fit's
 /// samples) with the fit's lags and settings.
 pub fn fit_pressures(fit: &Fit, pressure: &[Vec<Vec<Complex64>>]) -> Result<PressureFit, RfaError> {
     let n_columns = fit.samples.columns.len();

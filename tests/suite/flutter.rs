@@ -152,7 +152,7 @@ fn low_airspeed_tends_to_the_in_vacuo_structure() {
 fn pk_root_solves_the_flutter_determinant() {
     let s = flutter_section();
     let plant = s.plant.as_ref().unwrap();
-    let table = gaf::sweep(&s.model, &s.rfa.k_samples(), &Silent);
+    let table = gaf::sample(&s.model, &s.rfa.k_samples(), &Silent);
     let model = PkModel::new(
         &s.flutter_case().unwrap(),
         &doublet::rfa::Samples::from_gaf(&table),

@@ -333,7 +333,7 @@ fn exact_at_zero_and_drop_a2_hold() {
 fn rigid_pitch_heave_wing_fits_within_two_percent_with_four_lags() {
     let s = parse(&pitch_heave_wing().text(), Path::new("pitch_heave.toml")).unwrap();
     let k = [0.0, 0.01, 0.03, 0.06, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5];
-    let table = gaf::sweep(&s.model, &k, &Silent);
+    let table = gaf::sample(&s.model, &k, &Silent);
     let samples = Samples::from_gaf(&table);
     let report = |what: &str, fit: &rfa::Fit| {
         println!(

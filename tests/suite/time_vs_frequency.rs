@@ -142,7 +142,7 @@ fn the_gust_spectrum_is_the_transform_of_the_gust() {
 /// of the frequency-domain solution with direct DPM solves.
 ///
 /// Frequency route: record T = 4.096 s, N = 4096 samples (1 ms), f_n = n/T; at every
-/// f_n <= 80 Hz (k <= 1.04, 328 direct DPM solves, `gaf::sweep` at exactly those k: no
+/// f_n <= 80 Hz (k <= 1.04, 328 direct DPM solves, `gaf::sample` at exactly those k: no
 /// interpolation) the aeroelastic equations
 /// [-ω² M + iω C + K - q∞ b³ Tᵀ Q_ss(ik) T] q = q∞ b³ Tᵀ Q_sg(ik) W(ω)/U are solved (flap
 /// held at zero), L = q∞ b² (Q_lift,s T q + Q_lift,g W/U), M_root likewise with q∞ b³, and
@@ -259,7 +259,7 @@ fn gust_response_of_the_state_space_matches_the_inverse_fft_of_the_dpm_solution(
     };
     let clock = Instant::now();
     let ks: Vec<f64> = omegas.iter().map(|w| w * b / u).collect();
-    let table = gaf::sweep(&s.model, &ks, &Silent);
+    let table = gaf::sample(&s.model, &ks, &Silent);
     let q_dpm: Vec<Vec<Vec<Complex64>>> = table.samples.iter().map(|x| x.q.clone()).collect();
     let time_dpm = clock.elapsed();
     assert!(table.samples.iter().zip(&ks).all(|(x, k)| x.k == *k));
