@@ -34,7 +34,8 @@ pub fn roots_at(case: &FlutterCase, fit: &Fit, u: f64) -> Result<Vec<Complex64>,
         &plant.scales,
         &flight,
         case.units,
-    )?;
+    )
+    .map_err(|e| e.to_string())?;
     Ok(model.a.complex_eigenvalues().iter().copied().collect())
 }
 

@@ -202,6 +202,25 @@ fn layout(
     }
 }
 
+/// Why [`assemble`] cannot build the state space.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AssemblyError {
+    /// The fit is of another plant: its columns are not the structure's coordinates, the
+    /// actuated surfaces and the gust, or its mode rows not the coordinates and surfaces.
+    #[error(
+        "the fitted GAF columns {columns:?} (mode rows {mode_rows}) do not match the structure \
+         and actuators {expected:?}"
+    )]
+    ColumnsMismatch {
+        columns: Vec<String>,
+        mode_rows: usize,
+        expected: Vec<String>,
+    },
+    /// The apparent mass (A2) cancels the structural mass: q'' is not determined.
+    #[error("the aeroelastic mass matrix M - q b^3 (b/U)^2 T' A2 T is singular")]
+    SingularMass,
+}
+
 /// Builds the state space. The fit's columns must be the structure's coordinates, then the
 /// actuated surfaces, then the gust; its first rows the structure's coordinates.
 pub fn assemble(
@@ -212,7 +231,7 @@ pub fn assemble(
     scales: &[f64],
     flight: &Flight,
     units: UnitSystem,
-) -> Result<StateSpace, String> {
+) -> Result<StateSpace, AssemblyError> {
     let n = structure.len();
     let nc = actuators.len();
     let samples = &fit.samples;
@@ -226,10 +245,11 @@ pub fn assemble(
         || samples.n_mode_rows != n_mode_rows
         || samples.rows[..n_mode_rows] != expected[..n_mode_rows]
     {
-        return Err(format!(
-            "the fitted GAF columns {:?} (mode rows {}) do not match the structure and actuators {:?}",
-            samples.columns, samples.n_mode_rows, expected
-        ));
+        return Err(AssemblyError::ColumnsMismatch {
+            columns: samples.columns.clone(),
+            mode_rows: samples.n_mode_rows,
+            expected,
+        });
     }
     let (u, b) = (flight.airspeed, semichord);
     let qb3 = flight.dynamic_pressure() * b.powi(3);
@@ -332,9 +352,11 @@ pub fn assemble(
         }
         rhs.row_mut(i).copy_from(&row);
     }
-    let acc = m_bar.clone().lu().solve(&rhs).ok_or_else(|| {
-        "the aeroelastic mass matrix M - q b^3 (b/U)^2 T' A2 T is singular".to_string()
-    })?;
+    let acc = m_bar
+        .clone()
+        .lu()
+        .solve(&rhs)
+        .ok_or(AssemblyError::SingularMass)?;
 
     // ---- x' = [A B] z ------------------------------------------------------------------
     let mut ab = DMatrix::<f64>::zeros(nx, nz);
@@ -454,5 +476,95 @@ impl StateSpace {
 
     pub fn output_index(&self, name: &str) -> Option<usize> {
         self.outputs.iter().position(|s| s.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rfa::accuracy::ErrorSummary;
+    use crate::rfa::{RfaSettings, Samples};
+    use crate::structure::ModeShape;
+
+    /// A section plunging in one coordinate `h` (M = 1, K = 1, C = 0) and a fit of the GAF
+    /// columns `columns` without lags whose only term is the apparent mass Q_hh = A2 p².
+    fn plunge(a2: f64, columns: &[&str]) -> (StructuralModel, Fit) {
+        let one = |v: f64| DMatrix::from_element(1, 1, v);
+        let structure = StructuralModel {
+            kind: "test".into(),
+            names: vec!["h".into()],
+            units: vec!["m".into()],
+            mass: one(1.0),
+            damping: one(0.0),
+            stiffness: one(1.0),
+            shapes: vec![ModeShape::Heave],
+            points: Vec::new(),
+            angles: Vec::new(),
+        };
+        let mut coefficients = vec![vec![vec![0.0; 3]; columns.len()]];
+        coefficients[0][0][2] = a2;
+        let fit = Fit {
+            samples: Samples {
+                k: vec![0.0],
+                rows: vec!["h".into()],
+                columns: columns.iter().map(|c| c.to_string()).collect(),
+                gust: columns.iter().map(|c| *c == GUST_COLUMN).collect(),
+                n_mode_rows: 1,
+                q: Vec::new(),
+                warnings: Vec::new(),
+            },
+            settings: RfaSettings::default(),
+            lags: Vec::new(),
+            gust_lags: None,
+            coefficients,
+            errors: Vec::new(),
+            overall: ErrorSummary::default(),
+            motion_error: None,
+            gust_error: None,
+            optimizations: Vec::new(),
+            warnings: Vec::new(),
+            pressure: None,
+        };
+        (structure, fit)
+    }
+
+    /// b = 1, U = 1 and ρ = 2 (q∞ = 1): the apparent mass q∞ b³ (b/U)² A2 is A2.
+    fn build(structure: &StructuralModel, fit: &Fit) -> Result<StateSpace, AssemblyError> {
+        let flight = Flight {
+            airspeed: 1.0,
+            density: 2.0,
+            altitude: 0.0,
+        };
+        assemble(structure, &[], fit, 1.0, &[1.0], &flight, UnitSystem::Si)
+    }
+
+    #[test]
+    fn statespace_without_aerodynamic_forces_is_the_oscillator() {
+        let (structure, fit) = plunge(0.0, &["h", GUST_COLUMN]);
+        let ss = build(&structure, &fit).unwrap();
+        assert_eq!(ss.a, DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]));
+        assert_eq!(ss.b, DMatrix::zeros(2, 3));
+    }
+
+    #[test]
+    fn statespace_fit_of_another_plant_is_refused() {
+        let (structure, fit) = plunge(0.0, &["h"]);
+        let err = build(&structure, &fit).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "the fitted GAF columns [\"h\"] (mode rows 1) do not match the structure and \
+             actuators [\"h\", \"gust\"]"
+        );
+    }
+
+    #[test]
+    fn statespace_apparent_mass_cancelling_the_mass_is_refused() {
+        let (structure, fit) = plunge(1.0, &["h", GUST_COLUMN]);
+        let err = build(&structure, &fit).unwrap_err();
+        assert_eq!(err, AssemblyError::SingularMass);
+        assert_eq!(
+            err.to_string(),
+            "the aeroelastic mass matrix M - q b^3 (b/U)^2 T' A2 T is singular"
+        );
     }
 }
