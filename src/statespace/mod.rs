@@ -232,222 +232,35 @@ pub fn assemble(
     flight: &Flight,
     units: UnitSystem,
 ) -> Result<StateSpace, AssemblyError> {
-    let n = structure.len();
-    let nc = actuators.len();
-    let samples = &fit.samples;
-    let mut expected: Vec<String> = structure.names.clone();
-    expected.extend(actuators.iter().map(|a| a.surface.clone()));
-    expected.push(GUST_COLUMN.to_string());
-    // Mode rows: the structure's coordinates, then the control surfaces' (their hinge
-    // moments, repeated among the output rows as `hinge_moment.<surface>`).
-    let n_mode_rows = n + nc;
-    if samples.columns != expected
-        || samples.n_mode_rows != n_mode_rows
-        || samples.rows[..n_mode_rows] != expected[..n_mode_rows]
-    {
-        return Err(AssemblyError::ColumnsMismatch {
-            columns: samples.columns.clone(),
-            mode_rows: samples.n_mode_rows,
-            expected,
-        });
-    }
-    let (u, b) = (flight.airspeed, semichord);
-    let qb3 = flight.dynamic_pressure() * b.powi(3);
-    let ncol = expected.len();
-    let gust = ncol - 1;
-
-    // ---- the state and input vectors --------------------------------------------------
+    let columns = gaf_columns(structure, actuators);
+    check_fit(fit, &columns, structure.len() + actuators.len())?;
     let Layout {
         states,
         inputs,
         lags,
         act_index,
-    } = layout(structure, actuators, fit, &expected, units);
-    let nx = states.len();
-    let lag0 = 2 * n;
-    let act0 = lag0 + lags.len();
-    let nu = inputs.len();
-    let nz = nx + nu;
-    let (iw, iwd, iwdd) = (nx, nx + 1, nx + 2);
-    let command = |i: usize| nx + 3 + i;
-
-    // ---- ξ, ξ' and ξ'' (without q'') as linear forms on z = [x; u] -------------------
-    let mut xi0 = DMatrix::<f64>::zeros(ncol, nz);
-    let mut xi1 = DMatrix::<f64>::zeros(ncol, nz);
-    let mut xi2 = DMatrix::<f64>::zeros(ncol, nz);
-    for s in 0..n {
-        xi0[(s, s)] = scales[s];
-        xi1[(s, n + s)] = scales[s];
-    }
-    // The actuators' δ', δ'' and their own state derivatives.
-    let mut act_rows: Vec<(usize, DMatrix<f64>)> = Vec::new();
-    for (i, a) in actuators.iter().enumerate() {
-        let c = n + i;
-        let d = act_index[i];
-        xi0[(c, d)] = 1.0;
-        match a.dynamics {
-            ActuatorDynamics::FirstOrder { bandwidth: w } => {
-                let mut rate = DMatrix::zeros(1, nz);
-                rate[(0, d)] = -w;
-                rate[(0, command(i))] = w;
-                xi1.row_mut(c).copy_from(&rate);
-                act_rows.push((d, rate));
-            }
-            ActuatorDynamics::SecondOrder {
-                frequency: w,
-                damping: zeta,
-            } => {
-                xi1[(c, d + 1)] = 1.0;
-                let mut acc = DMatrix::zeros(1, nz);
-                acc[(0, d)] = -w * w;
-                acc[(0, d + 1)] = -2.0 * zeta * w;
-                acc[(0, command(i))] = w * w;
-                xi2.row_mut(c).copy_from(&acc);
-                let mut rate = DMatrix::zeros(1, nz);
-                rate[(0, d + 1)] = 1.0;
-                act_rows.push((d, rate));
-                act_rows.push((d + 1, acc));
-            }
-        }
-    }
-    xi0[(gust, iw)] = 1.0 / u;
-    xi1[(gust, iwd)] = 1.0 / u;
-    xi2[(gust, iwdd)] = 1.0 / u;
-
-    // Term t of row r, column c.
-    let coef = |r: usize, c: usize, t: usize| fit.coefficients[r][c][t];
-    // F_r without the q'' term, as a form on z (one row).
-    let force = |r: usize| -> DMatrix<f64> {
-        let mut f = DMatrix::zeros(1, nz);
-        for c in 0..ncol {
-            let row0 = xi0.row(c) * coef(r, c, 0);
-            let row1 = xi1.row(c) * (coef(r, c, 1) * b / u);
-            let row2 = xi2.row(c) * (coef(r, c, 2) * (b / u).powi(2));
-            f += row0 + row1 + row2;
-        }
-        for (l, &(c, j, _)) in lags.iter().enumerate() {
-            f[(0, lag0 + l)] += coef(r, c, 3 + j);
-        }
-        f * qb3
+    } = layout(structure, actuators, fit, &columns, units);
+    let (nx, nu) = (states.len(), inputs.len());
+    let asm = Assembly {
+        structure,
+        actuators,
+        fit,
+        scales,
+        units,
+        airspeed: flight.airspeed,
+        semichord,
+        qb3: flight.dynamic_pressure() * semichord.powi(3),
+        n_columns: columns.len(),
+        lag0: 2 * structure.len(),
+        lags,
+        act_index,
+        nx,
+        nz: nx + nu,
     };
-    // The q'' coefficients of F_r: q∞ b³ (b/U)² A2[r][s] scale_s.
-    let force_acc = |r: usize| -> DMatrix<f64> {
-        DMatrix::from_fn(1, n, |_, s| {
-            qb3 * (b / u).powi(2) * coef(r, s, 2) * scales[s]
-        })
-    };
-
-    // ---- the structural accelerations q'' = Acc z --------------------------------------
-    let mut m_bar = structure.mass.clone();
-    let mut rhs = DMatrix::<f64>::zeros(n, nz);
-    for i in 0..n {
-        let fa = force_acc(i);
-        for s in 0..n {
-            m_bar[(i, s)] -= scales[i] * fa[(0, s)];
-        }
-        let mut row = force(i) * scales[i];
-        for s in 0..n {
-            row[(0, s)] -= structure.stiffness[(i, s)];
-            row[(0, n + s)] -= structure.damping[(i, s)];
-        }
-        rhs.row_mut(i).copy_from(&row);
-    }
-    let acc = m_bar
-        .clone()
-        .lu()
-        .solve(&rhs)
-        .ok_or(AssemblyError::SingularMass)?;
-
-    // ---- x' = [A B] z ------------------------------------------------------------------
-    let mut ab = DMatrix::<f64>::zeros(nx, nz);
-    for s in 0..n {
-        ab[(s, n + s)] = 1.0;
-        ab.row_mut(n + s).copy_from(&acc.row(s));
-    }
-    for (l, &(c, _, beta)) in lags.iter().enumerate() {
-        let mut row = xi1.row(c).into_owned();
-        row[(0, lag0 + l)] -= u / b * beta;
-        ab.row_mut(lag0 + l).copy_from(&row);
-    }
-    for (i, row) in &act_rows {
-        ab.row_mut(*i).copy_from(row);
-    }
-    debug_assert!(act0 <= nx);
-
-    // ---- y = [C D] z -------------------------------------------------------------------
-    let mut outputs = Vec::new();
-    let mut rows: Vec<DMatrix<f64>> = Vec::new();
-    let unit_row = |i: usize| {
-        let mut r = DMatrix::zeros(1, nz);
-        r[(0, i)] = 1.0;
-        r
-    };
-    for (s, (name, unit)) in structure.names.iter().zip(&structure.units).enumerate() {
-        outputs.push(signal(name.clone(), unit.clone()));
-        rows.push(unit_row(s));
-        outputs.push(signal(format!("{name}_rate"), format!("{unit}/s")));
-        rows.push(unit_row(n + s));
-        outputs.push(signal(
-            format!("{name}_acceleration"),
-            format!("{unit}/s^2"),
-        ));
-        rows.push(acc.rows(s, 1).into_owned());
-    }
-    for (i, a) in actuators.iter().enumerate() {
-        let c = n + i;
-        outputs.push(signal(format!("{}.deflection", a.surface), "rad"));
-        rows.push(xi0.rows(c, 1).into_owned());
-        outputs.push(signal(format!("{}.rate", a.surface), "rad/s"));
-        rows.push(xi1.rows(c, 1).into_owned());
-        if matches!(a.dynamics, ActuatorDynamics::SecondOrder { .. }) {
-            outputs.push(signal(format!("{}.acceleration", a.surface), "rad/s^2"));
-            rows.push(xi2.rows(c, 1).into_owned());
-        }
-    }
-    // Σ_j w_j q_j as an output row over the state vector z.
-    let coordinate_sum = |weights: &[f64]| {
-        let mut r = DMatrix::zeros(1, nz);
-        for (j, w) in weights.iter().enumerate() {
-            r[(0, j)] = *w;
-        }
-        r
-    };
-    for a in &structure.angles {
-        outputs.push(signal(a.name.clone(), "rad"));
-        rows.push(coordinate_sum(&a.weights));
-    }
-    for p in &structure.points {
-        outputs.push(signal(format!("{}.deflection", p.name), units.length()));
-        rows.push(coordinate_sum(&p.weights));
-        let w = DMatrix::from_row_slice(1, n, &p.weights);
-        let point_acc = &w * &acc;
-        outputs.push(signal(
-            format!("{}.acceleration", p.name),
-            units.acceleration(),
-        ));
-        rows.push(point_acc.clone());
-        outputs.push(signal(format!("{}.load_factor", p.name), "g"));
-        rows.push(point_acc / units.standard_gravity());
-    }
-    for r in n_mode_rows..samples.rows.len() {
-        let name = &samples.rows[r];
-        // L = q b² Q_lift (and the half wing's lift, `root_shear`); the moments are q b³ Q.
-        let (scale, unit) = if name == "lift" || name == crate::aero::gaf::ROOT_SHEAR {
-            (1.0 / b, units.force().to_string())
-        } else if name.starts_with("pressure.") {
-            // Δp = q Δp̂ (the rows of [`crate::rfa::pressure`]).
-            (1.0 / b.powi(3), units.pressure().to_string())
-        } else {
-            (1.0, units.moment())
-        };
-        let row = (force(r) + force_acc(r) * &acc) * scale;
-        outputs.push(signal(name.clone(), unit));
-        rows.push(row);
-    }
-    let mut cd = DMatrix::<f64>::zeros(rows.len(), nz);
-    for (i, r) in rows.iter().enumerate() {
-        cd.row_mut(i).copy_from(r);
-    }
+    let xi = asm.coordinates();
+    let acc = asm.accelerations(&xi)?;
+    let ab = asm.state_equations(&xi, &acc);
+    let (outputs, cd) = asm.outputs(&xi, &acc);
     Ok(StateSpace {
         a: ab.columns(0, nx).into_owned(),
         b: ab.columns(nx, nu).into_owned(),
@@ -457,6 +270,332 @@ pub fn assemble(
         inputs,
         outputs,
     })
+}
+
+/// The GAF columns of the plant: the structure's coordinates, the actuated surfaces, the gust.
+fn gaf_columns(structure: &StructuralModel, actuators: &[Actuator]) -> Vec<String> {
+    let mut columns: Vec<String> = structure.names.clone();
+    columns.extend(actuators.iter().map(|a| a.surface.clone()));
+    columns.push(GUST_COLUMN.to_string());
+    columns
+}
+
+/// The fit must be of the plant: its columns `expected`, its mode rows the structure's
+/// coordinates, then the control surfaces' (their hinge moments, repeated among the output
+/// rows as `hinge_moment.<surface>`).
+fn check_fit(fit: &Fit, expected: &[String], n_mode_rows: usize) -> Result<(), AssemblyError> {
+    let samples = &fit.samples;
+    if samples.columns != expected
+        || samples.n_mode_rows != n_mode_rows
+        || samples.rows[..n_mode_rows] != expected[..n_mode_rows]
+    {
+        return Err(AssemblyError::ColumnsMismatch {
+            columns: samples.columns.clone(),
+            mode_rows: samples.n_mode_rows,
+            expected: expected.to_vec(),
+        });
+    }
+    Ok(())
+}
+
+/// What the steps of [`assemble`] share: the plant, the flight condition and the layout of
+/// z = [x; u] (the states, then the gust inputs w, w', w'', then the commands).
+struct Assembly<'a> {
+    structure: &'a StructuralModel,
+    actuators: &'a [Actuator],
+    fit: &'a Fit,
+    scales: &'a [f64],
+    units: UnitSystem,
+    /// U.
+    airspeed: f64,
+    /// b.
+    semichord: f64,
+    /// q∞ b³.
+    qb3: f64,
+    /// The coordinates', the actuated surfaces' and the gust's (the last).
+    n_columns: usize,
+    /// Index of the first lag state.
+    lag0: usize,
+    /// (column, lag, β) of each lag state.
+    lags: Vec<(usize, usize, f64)>,
+    /// Index of each actuator's δ.
+    act_index: Vec<usize>,
+    /// Number of states, and of entries of z.
+    nx: usize,
+    nz: usize,
+}
+
+/// ξ, ξ' and ξ'' (without the q'' term) as linear forms on z, one row per GAF column, and the
+/// actuators' state equations (state index, row of [A B]).
+struct Coordinates {
+    xi0: DMatrix<f64>,
+    xi1: DMatrix<f64>,
+    xi2: DMatrix<f64>,
+    actuator_rows: Vec<(usize, DMatrix<f64>)>,
+}
+
+/// The output signals and their rows of [C D], in order.
+#[derive(Default)]
+struct Outputs {
+    signals: Vec<Signal>,
+    rows: Vec<DMatrix<f64>>,
+}
+
+impl Outputs {
+    fn push(&mut self, signal: Signal, row: DMatrix<f64>) {
+        self.signals.push(signal);
+        self.rows.push(row);
+    }
+}
+
+impl Assembly<'_> {
+    fn n(&self) -> usize {
+        self.structure.len()
+    }
+
+    /// Term t (A0, A1, A2, then the lag terms) of row r, column c.
+    fn coef(&self, r: usize, c: usize, t: usize) -> f64 {
+        self.fit.coefficients[r][c][t]
+    }
+
+    /// The entry of z of command input i.
+    fn command(&self, i: usize) -> usize {
+        self.nx + 3 + i
+    }
+
+    /// ξ_s = scale_s q_s, ξ_c = δ_c, ξ_g = w/U (module documentation).
+    fn coordinates(&self) -> Coordinates {
+        let (n, nz) = (self.n(), self.nz);
+        let mut xi = Coordinates {
+            xi0: DMatrix::zeros(self.n_columns, nz),
+            xi1: DMatrix::zeros(self.n_columns, nz),
+            xi2: DMatrix::zeros(self.n_columns, nz),
+            actuator_rows: Vec::new(),
+        };
+        for s in 0..n {
+            xi.xi0[(s, s)] = self.scales[s];
+            xi.xi1[(s, n + s)] = self.scales[s];
+        }
+        for i in 0..self.actuators.len() {
+            self.actuator(i, &mut xi);
+        }
+        let (gust, u) = (self.n_columns - 1, self.airspeed);
+        let (iw, iwd, iwdd) = (self.nx, self.nx + 1, self.nx + 2);
+        xi.xi0[(gust, iw)] = 1.0 / u;
+        xi.xi1[(gust, iwd)] = 1.0 / u;
+        xi.xi2[(gust, iwdd)] = 1.0 / u;
+        xi
+    }
+
+    /// Actuator i's δ, δ' and δ'' in its column of ξ, and its own state equations.
+    fn actuator(&self, i: usize, xi: &mut Coordinates) {
+        let c = self.n() + i;
+        let d = self.act_index[i];
+        xi.xi0[(c, d)] = 1.0;
+        match self.actuators[i].dynamics {
+            ActuatorDynamics::FirstOrder { bandwidth: w } => {
+                // δ' = ω (u - δ); no δ'' (not finite at a command step).
+                let mut rate = DMatrix::zeros(1, self.nz);
+                rate[(0, d)] = -w;
+                rate[(0, self.command(i))] = w;
+                xi.xi1.row_mut(c).copy_from(&rate);
+                xi.actuator_rows.push((d, rate));
+            }
+            ActuatorDynamics::SecondOrder {
+                frequency: w,
+                damping: zeta,
+            } => {
+                // δ'' = ω² (u - δ) - 2 ζ ω δ', with δ' the state after δ.
+                xi.xi1[(c, d + 1)] = 1.0;
+                let mut acc = DMatrix::zeros(1, self.nz);
+                acc[(0, d)] = -w * w;
+                acc[(0, d + 1)] = -2.0 * zeta * w;
+                acc[(0, self.command(i))] = w * w;
+                xi.xi2.row_mut(c).copy_from(&acc);
+                let mut rate = DMatrix::zeros(1, self.nz);
+                rate[(0, d + 1)] = 1.0;
+                xi.actuator_rows.push((d, rate));
+                xi.actuator_rows.push((d + 1, acc));
+            }
+        }
+    }
+
+    /// F_r without the q'' term, as a form on z (one row), by Roger's form:
+    /// q∞ b³ [A0 ξ + A1 (b/U) ξ' + A2 (b/U)² ξ'' + Σ_c Σ_j A_{2+j} x_{c,j}].
+    fn force(&self, xi: &Coordinates, r: usize) -> DMatrix<f64> {
+        let (b, u) = (self.semichord, self.airspeed);
+        let mut f = DMatrix::zeros(1, self.nz);
+        for c in 0..self.n_columns {
+            let row0 = xi.xi0.row(c) * self.coef(r, c, 0);
+            let row1 = xi.xi1.row(c) * (self.coef(r, c, 1) * b / u);
+            let row2 = xi.xi2.row(c) * (self.coef(r, c, 2) * (b / u).powi(2));
+            f += row0 + row1 + row2;
+        }
+        for (l, &(c, j, _)) in self.lags.iter().enumerate() {
+            f[(0, self.lag0 + l)] += self.coef(r, c, 3 + j);
+        }
+        f * self.qb3
+    }
+
+    /// The q'' coefficients of F_r: q∞ b³ (b/U)² A2[r][s] scale_s.
+    fn force_acc(&self, r: usize) -> DMatrix<f64> {
+        let (b, u) = (self.semichord, self.airspeed);
+        DMatrix::from_fn(1, self.n(), |_, s| {
+            self.qb3 * (b / u).powi(2) * self.coef(r, s, 2) * self.scales[s]
+        })
+    }
+
+    /// The structural accelerations q'' = Acc z:
+    /// [M - q∞ b³ (b/U)² Tᵀ A2 T] q'' = -C q' - K q + Tᵀ F (without the q'' term).
+    fn accelerations(&self, xi: &Coordinates) -> Result<DMatrix<f64>, AssemblyError> {
+        let (n, structure, scales) = (self.n(), self.structure, self.scales);
+        let mut m_bar = structure.mass.clone();
+        let mut rhs = DMatrix::<f64>::zeros(n, self.nz);
+        for i in 0..n {
+            let fa = self.force_acc(i);
+            for s in 0..n {
+                m_bar[(i, s)] -= scales[i] * fa[(0, s)];
+            }
+            let mut row = self.force(xi, i) * scales[i];
+            for s in 0..n {
+                row[(0, s)] -= structure.stiffness[(i, s)];
+                row[(0, n + s)] -= structure.damping[(i, s)];
+            }
+            rhs.row_mut(i).copy_from(&row);
+        }
+        m_bar.lu().solve(&rhs).ok_or(AssemblyError::SingularMass)
+    }
+
+    /// x' = [A B] z: q' and q'', the lag states (Karpel 1982, Eq. 7, E = I)
+    /// x_{c,j}' = -(U/b) β_{c,j} x_{c,j} + ξ_c', and the actuators' states.
+    fn state_equations(&self, xi: &Coordinates, acc: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = self.n();
+        let mut ab = DMatrix::<f64>::zeros(self.nx, self.nz);
+        for s in 0..n {
+            ab[(s, n + s)] = 1.0;
+            ab.row_mut(n + s).copy_from(&acc.row(s));
+        }
+        for (l, &(c, _, beta)) in self.lags.iter().enumerate() {
+            let mut row = xi.xi1.row(c).into_owned();
+            row[(0, self.lag0 + l)] -= self.airspeed / self.semichord * beta;
+            ab.row_mut(self.lag0 + l).copy_from(&row);
+        }
+        for (i, row) in &xi.actuator_rows {
+            ab.row_mut(*i).copy_from(row);
+        }
+        debug_assert!(self.lag0 + self.lags.len() <= self.nx);
+        ab
+    }
+
+    /// y = [C D] z: the coordinates, the control surfaces, the structural points, the loads.
+    fn outputs(&self, xi: &Coordinates, acc: &DMatrix<f64>) -> (Vec<Signal>, DMatrix<f64>) {
+        let mut out = Outputs::default();
+        self.coordinate_outputs(acc, &mut out);
+        self.surface_outputs(xi, &mut out);
+        self.point_outputs(acc, &mut out);
+        self.load_outputs(xi, acc, &mut out);
+        let mut cd = DMatrix::<f64>::zeros(out.rows.len(), self.nz);
+        for (i, r) in out.rows.iter().enumerate() {
+            cd.row_mut(i).copy_from(r);
+        }
+        (out.signals, cd)
+    }
+
+    /// q, q' and q'' of each coordinate.
+    fn coordinate_outputs(&self, acc: &DMatrix<f64>, out: &mut Outputs) {
+        let n = self.n();
+        let unit_row = |i: usize| {
+            let mut r = DMatrix::zeros(1, self.nz);
+            r[(0, i)] = 1.0;
+            r
+        };
+        let structure = self.structure;
+        for (s, (name, unit)) in structure.names.iter().zip(&structure.units).enumerate() {
+            out.push(signal(name.clone(), unit.clone()), unit_row(s));
+            out.push(
+                signal(format!("{name}_rate"), format!("{unit}/s")),
+                unit_row(n + s),
+            );
+            out.push(
+                signal(format!("{name}_acceleration"), format!("{unit}/s^2")),
+                acc.rows(s, 1).into_owned(),
+            );
+        }
+    }
+
+    /// δ and δ' (and δ'', second order) of each actuated surface.
+    fn surface_outputs(&self, xi: &Coordinates, out: &mut Outputs) {
+        for (i, a) in self.actuators.iter().enumerate() {
+            let c = self.n() + i;
+            let surface = &a.surface;
+            out.push(
+                signal(format!("{surface}.deflection"), "rad"),
+                xi.xi0.rows(c, 1).into_owned(),
+            );
+            out.push(
+                signal(format!("{surface}.rate"), "rad/s"),
+                xi.xi1.rows(c, 1).into_owned(),
+            );
+            if matches!(a.dynamics, ActuatorDynamics::SecondOrder { .. }) {
+                out.push(
+                    signal(format!("{surface}.acceleration"), "rad/s^2"),
+                    xi.xi2.rows(c, 1).into_owned(),
+                );
+            }
+        }
+    }
+
+    /// The named angles, and each structural point's deflection, acceleration and
+    /// load-factor increment: Σ_j w_j q_j (and q_j'').
+    fn point_outputs(&self, acc: &DMatrix<f64>, out: &mut Outputs) {
+        let (structure, units) = (self.structure, self.units);
+        let coordinate_sum = |weights: &[f64]| {
+            let mut r = DMatrix::zeros(1, self.nz);
+            for (j, w) in weights.iter().enumerate() {
+                r[(0, j)] = *w;
+            }
+            r
+        };
+        for a in &structure.angles {
+            out.push(signal(a.name.clone(), "rad"), coordinate_sum(&a.weights));
+        }
+        for p in &structure.points {
+            let name = &p.name;
+            out.push(
+                signal(format!("{name}.deflection"), units.length()),
+                coordinate_sum(&p.weights),
+            );
+            let w = DMatrix::from_row_slice(1, self.n(), &p.weights);
+            let point_acc = &w * acc;
+            out.push(
+                signal(format!("{name}.acceleration"), units.acceleration()),
+                point_acc.clone(),
+            );
+            out.push(
+                signal(format!("{name}.load_factor"), "g"),
+                point_acc / units.standard_gravity(),
+            );
+        }
+    }
+
+    /// The aerodynamic load rows of Q after the mode rows, F_r with its q'' term.
+    fn load_outputs(&self, xi: &Coordinates, acc: &DMatrix<f64>, out: &mut Outputs) {
+        let (b, units) = (self.semichord, self.units);
+        let n_mode_rows = self.n() + self.actuators.len();
+        for (r, name) in self.fit.samples.rows.iter().enumerate().skip(n_mode_rows) {
+            // L = q b² Q_lift (and the half wing's lift, `root_shear`); the moments are q b³ Q.
+            let (scale, unit) = if name == "lift" || name == crate::aero::gaf::ROOT_SHEAR {
+                (1.0 / b, units.force().to_string())
+            } else if name.starts_with("pressure.") {
+                // Δp = q Δp̂ (the rows of [`crate::rfa::pressure`]).
+                (1.0 / b.powi(3), units.pressure().to_string())
+            } else {
+                (1.0, units.moment())
+            };
+            let row = (self.force(xi, r) + self.force_acc(r) * acc) * scale;
+            out.push(signal(name.clone(), unit), row);
+        }
+    }
 }
 
 /// Largest real part of the eigenvalues of `a` (1/s for a state matrix).
