@@ -35,6 +35,93 @@ use crate::statespace::{Signal, StateSpace};
 
 type CMat = DMatrix<Complex64>;
 
+/// Why a model cannot be reduced (or a step of the reduction failed). The messages name the
+/// command-line options (`--order`, `--band`, `--reduce`) and what is allowed instead.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReduceError {
+    #[error("A must be square and non-empty, got {rows} x {cols}")]
+    NotSquare { rows: usize, cols: usize },
+    #[error("A has a non-finite entry")]
+    NonFinite,
+    #[error("the Schur decomposition of A did not converge")]
+    SchurNotConverged,
+    /// An entry of T below the diagonal above round-off (of `magnitude`).
+    #[error("the complex Schur form of A is not triangular (|T[{row},{col}]| = {magnitude:.3e})")]
+    SchurNotTriangular {
+        row: usize,
+        col: usize,
+        magnitude: f64,
+    },
+    #[error("Q must be {n} x {n}, got {rows} x {cols}")]
+    LyapunovShape { n: usize, rows: usize, cols: usize },
+    /// λ_i + conj(λ_j) = 0 for these two eigenvalues of A.
+    #[error(
+        "the Lyapunov equation is singular: eigenvalues {} and {} of A satisfy \
+         λ_i + conj(λ_j) = 0 (an eigenvalue on the imaginary axis or a pair \
+         mirrored about it)",
+        fmt_eig(*first),
+        fmt_eig(*second)
+    )]
+    SingularLyapunov { first: Complex64, second: Complex64 },
+    /// iω I - A is singular at this ω (rad/s).
+    #[error("iω I - A is singular at ω = {omega} rad/s (a pole on the axis)")]
+    PoleOnTheAxis { omega: f64 },
+    #[error(
+        "`--order` must be between 1 and {states} (the number of states of the model), got \
+         {order}"
+    )]
+    OrderOutOfRange { order: usize, states: usize },
+    /// Balanced truncation of an A with these eigenvalues of Re >= 0.
+    #[error(
+        "`--reduce balanced` needs a stable A (the gramians exist only then), but A has \
+         eigenvalues with Re >= 0: {} (1/s); allowed: a flight condition below the flutter \
+         and divergence speeds, or `--reduce modal --band RAD_PER_S`",
+        eigenvalues.iter().map(|l| fmt_eig(*l)).collect::<Vec<_>>().join(", ")
+    )]
+    Unstable { eigenvalues: Vec<Complex64> },
+    #[error("the SVD of Loᵀ Lc failed")]
+    SvdFailed,
+    /// `order` Hankel singular values are not above round-off of the largest; `minimal` are.
+    #[error(
+        "`--order` {order} exceeds the numerically minimal order {minimal} of the model \
+         (Hankel singular values below {:.1e} of the largest); allowed: 1..={minimal}",
+        f64::EPSILON
+    )]
+    OrderAboveMinimal { order: usize, minimal: usize },
+    #[error(
+        "`--band` must be a positive, finite frequency in rad/s (the modes with |λ| <= band \
+         are kept), got {band}"
+    )]
+    InvalidBand { band: f64 },
+    /// Modal truncation of an A whose eigenvector matrix has this condition number.
+    #[error(
+        "`--reduce modal` needs a diagonalizable A, but its eigenvector matrix has condition \
+         number {condition:.3e} (a defective or nearly defective eigenvalue); allowed: \
+         `--reduce balanced --order N`"
+    )]
+    Defective { condition: f64 },
+    #[error("the eigenvector matrix of A is singular")]
+    SingularEigenvectors,
+    #[error("the eigenvalue {} of A has no conjugate partner", fmt_eig(*eigenvalue))]
+    NoConjugatePartner { eigenvalue: Complex64 },
+    /// The band would drop this eigenvalue of Re >= 0.
+    #[error(
+        "`--band` {band} rad/s would drop the eigenvalue {} with Re >= 0, whose \
+         truncation error is unbounded; allowed: a band >= {:.6} rad/s (its |λ|)",
+        fmt_eig(*eigenvalue),
+        eigenvalue.norm()
+    )]
+    DropsUnstable { band: f64, eigenvalue: Complex64 },
+    /// The band is below the slowest eigenmode's |λ| (rad/s).
+    #[error(
+        "`--band` {band} rad/s keeps no eigenmode: the slowest has |λ| = {slowest:.6} rad/s; \
+         allowed: a band >= that"
+    )]
+    KeepsNothing { band: f64, slowest: f64 },
+    #[error("the real modal basis of A is singular")]
+    SingularModalBasis,
+}
+
 fn complex(m: &DMatrix<f64>) -> CMat {
     m.map(|v| Complex64::new(v, 0.0))
 }
@@ -48,28 +135,29 @@ pub struct ComplexSchur {
 /// Complex Schur form of a real matrix (nalgebra's Francis QR on the complex matrix, which
 /// splits every 2 x 2 block, so T is triangular; entries below the diagonal are checked to be
 /// at round-off level and set to zero).
-pub fn complex_schur(a: &DMatrix<f64>) -> Result<ComplexSchur, String> {
+pub fn complex_schur(a: &DMatrix<f64>) -> Result<ComplexSchur, ReduceError> {
     let n = a.nrows();
     if n == 0 || a.ncols() != n {
-        return Err(format!(
-            "A must be square and non-empty, got {n} x {}",
-            a.ncols()
-        ));
+        return Err(ReduceError::NotSquare {
+            rows: n,
+            cols: a.ncols(),
+        });
     }
     if a.iter().any(|v| !v.is_finite()) {
-        return Err("A has a non-finite entry".into());
+        return Err(ReduceError::NonFinite);
     }
     let schur = nalgebra::Schur::try_new(complex(a), f64::EPSILON, 1000 * n.max(10))
-        .ok_or_else(|| "the Schur decomposition of A did not converge".to_string())?;
+        .ok_or(ReduceError::SchurNotConverged)?;
     let (u, mut t) = schur.unpack();
     let scale = a.norm().max(f64::MIN_POSITIVE);
     for j in 0..n {
         for i in j + 1..n {
             if t[(i, j)].norm() > 1e-8 * scale {
-                return Err(format!(
-                    "the complex Schur form of A is not triangular (|T[{i},{j}]| = {:.3e})",
-                    t[(i, j)].norm()
-                ));
+                return Err(ReduceError::SchurNotTriangular {
+                    row: i,
+                    col: j,
+                    magnitude: t[(i, j)].norm(),
+                });
             }
             t[(i, j)] = Complex64::new(0.0, 0.0);
         }
@@ -78,7 +166,7 @@ pub fn complex_schur(a: &DMatrix<f64>) -> Result<ComplexSchur, String> {
 }
 
 /// Eigenvalues of A (from its complex Schur form).
-pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex64>, String> {
+pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex64>, ReduceError> {
     let s = complex_schur(a)?;
     Ok((0..a.nrows()).map(|i| s.t[(i, i)]).collect())
 }
@@ -86,14 +174,14 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex64>, String> {
 /// Solves the Lyapunov equation A X + X Aᵀ + Q = 0 (Q symmetric) by Bartels-Stewart on the
 /// complex Schur form (module documentation). Refuses when λ_i + conj(λ_j) vanishes for some
 /// pair of eigenvalues (then the equation has no unique solution).
-pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, String> {
+pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, ReduceError> {
     let n = a.nrows();
     if q.nrows() != n || q.ncols() != n {
-        return Err(format!(
-            "Q must be {n} x {n}, got {} x {}",
-            q.nrows(),
-            q.ncols()
-        ));
+        return Err(ReduceError::LyapunovShape {
+            n,
+            rows: q.nrows(),
+            cols: q.ncols(),
+        });
     }
     let ComplexSchur { u, t } = complex_schur(a)?;
     // Y = Uᴴ X U solves T Y + Y Tᴴ = F, F = -Uᴴ Q U. Entry (i, j), T upper triangular:
@@ -113,13 +201,10 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, Stri
             }
             let d = t[(i, i)] + t[(j, j)].conj();
             if d.norm() <= tiny {
-                return Err(format!(
-                    "the Lyapunov equation is singular: eigenvalues {} and {} of A satisfy \
-                     λ_i + conj(λ_j) = 0 (an eigenvalue on the imaginary axis or a pair \
-                     mirrored about it)",
-                    fmt_eig(t[(i, i)]),
-                    fmt_eig(t[(j, j)])
-                ));
+                return Err(ReduceError::SingularLyapunov {
+                    first: t[(i, i)],
+                    second: t[(j, j)],
+                });
             }
             y[(i, j)] = s / d;
         }
@@ -158,7 +243,7 @@ pub struct Gramians {
     pub residual_q: f64,
 }
 
-pub fn gramians(ss: &StateSpace) -> Result<Gramians, String> {
+pub fn gramians(ss: &StateSpace) -> Result<Gramians, ReduceError> {
     let bb = &ss.b * ss.b.transpose();
     let cc = ss.c.transpose() * &ss.c;
     let at = ss.a.transpose();
@@ -173,7 +258,7 @@ pub fn gramians(ss: &StateSpace) -> Result<Gramians, String> {
 }
 
 /// G(iω) = C (iω I - A)⁻¹ B + D.
-pub fn frequency_response(ss: &StateSpace, omega: f64) -> Result<CMat, String> {
+pub fn frequency_response(ss: &StateSpace, omega: f64) -> Result<CMat, ReduceError> {
     let n = ss.a.nrows();
     let d = complex(&ss.d);
     if n == 0 {
@@ -183,7 +268,7 @@ pub fn frequency_response(ss: &StateSpace, omega: f64) -> Result<CMat, String> {
     let x = m
         .lu()
         .solve(&complex(&ss.b))
-        .ok_or_else(|| format!("iω I - A is singular at ω = {omega} rad/s (a pole on the axis)"))?;
+        .ok_or(ReduceError::PoleOnTheAxis { omega })?;
     Ok(complex(&ss.c) * x + d)
 }
 
@@ -250,7 +335,11 @@ pub struct Measured {
 }
 
 /// Compares G and G_r on `grid` (ascending, from 0).
-pub fn measure(full: &StateSpace, reduced: &StateSpace, grid: &[f64]) -> Result<Measured, String> {
+pub fn measure(
+    full: &StateSpace,
+    reduced: &StateSpace,
+    grid: &[f64],
+) -> Result<Measured, ReduceError> {
     let mut m = Measured {
         max_error: 0.0,
         at: 0.0,
@@ -392,32 +481,23 @@ fn reduced_model(
     }
 }
 
-fn check_order(order: usize, n: usize) -> Result<(), String> {
+fn check_order(order: usize, n: usize) -> Result<(), ReduceError> {
     if order == 0 || order > n {
-        return Err(format!(
-            "`--order` must be between 1 and {n} (the number of states of the model), got {order}"
-        ));
+        return Err(ReduceError::OrderOutOfRange { order, states: n });
     }
     Ok(())
 }
 
 /// Balanced truncation to `order` states (module documentation).
-pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<ReducedModel, String> {
+pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<ReducedModel, ReduceError> {
     let n = ss.a.nrows();
     check_order(order, n)?;
     let eigs = eigenvalues(&ss.a)?;
-    let unstable: Vec<String> = eigs
-        .iter()
-        .filter(|l| l.re >= 0.0)
-        .map(|l| fmt_eig(*l))
-        .collect();
+    let unstable: Vec<Complex64> = eigs.iter().copied().filter(|l| l.re >= 0.0).collect();
     if !unstable.is_empty() {
-        return Err(format!(
-            "`--reduce balanced` needs a stable A (the gramians exist only then), but A has \
-             eigenvalues with Re >= 0: {} (1/s); allowed: a flight condition below the flutter \
-             and divergence speeds, or `--reduce modal --band RAD_PER_S`",
-            unstable.join(", ")
-        ));
+        return Err(ReduceError::Unstable {
+            eigenvalues: unstable,
+        });
     }
     let g = gramians(ss)?;
     let lc = psd_factor(&g.p);
@@ -425,16 +505,12 @@ pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<ReducedModel
     // Loᵀ Lc = U Σ Vᵀ; σ_i are the Hankel singular values (sorted decreasing by nalgebra).
     let svd = (lo.transpose() * &lc).svd(true, true);
     let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-        return Err("the SVD of Loᵀ Lc failed".into());
+        return Err(ReduceError::SvdFailed);
     };
     let hsv: Vec<f64> = svd.singular_values.iter().copied().collect();
     if hsv[order - 1] <= f64::EPSILON * hsv[0] {
         let minimal = hsv.iter().filter(|s| **s > f64::EPSILON * hsv[0]).count();
-        return Err(format!(
-            "`--order` {order} exceeds the numerically minimal order {minimal} of the model \
-             (Hankel singular values below {:.1e} of the largest); allowed: 1..={minimal}",
-            f64::EPSILON
-        ));
+        return Err(ReduceError::OrderAboveMinimal { order, minimal });
     }
     let s = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
         order,
@@ -474,7 +550,7 @@ pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<ReducedModel
 
 /// Right eigenvectors of A (unit columns) with its eigenvalues, from the complex Schur form:
 /// T y = λ_k y is solved by back substitution with y_k = 1 (as LAPACK's xTREVC), v = U y.
-fn eigenvectors(a: &DMatrix<f64>) -> Result<(Vec<Complex64>, CMat), String> {
+fn eigenvectors(a: &DMatrix<f64>) -> Result<(Vec<Complex64>, CMat), ReduceError> {
     let n = a.nrows();
     let ComplexSchur { u, t } = complex_schur(a)?;
     let small = f64::EPSILON * a.norm().max(f64::MIN_POSITIVE);
@@ -513,12 +589,9 @@ struct RealMode {
 }
 
 /// Modal truncation keeping the eigenmodes with |λ| <= band (module documentation).
-pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, String> {
+pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, ReduceError> {
     if !(band.is_finite() && band > 0.0) {
-        return Err(format!(
-            "`--band` must be a positive, finite frequency in rad/s (the modes with |λ| <= band \
-             are kept), got {band}"
-        ));
+        return Err(ReduceError::InvalidBand { band });
     }
     let n = ss.a.nrows();
     let (lambda, v) = eigenvectors(&ss.a)?;
@@ -527,17 +600,13 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Stri
     let smin = sv.iter().fold(f64::INFINITY, |a, &b| a.min(b));
     let cond = smax / smin;
     if cond.is_nan() || cond >= 1e10 {
-        return Err(format!(
-            "`--reduce modal` needs a diagonalizable A, but its eigenvector matrix has condition \
-             number {cond:.3e} (a defective or nearly defective eigenvalue); allowed: \
-             `--reduce balanced --order N`"
-        ));
+        return Err(ReduceError::Defective { condition: cond });
     }
     let vinv = v
         .clone()
         .lu()
         .try_inverse()
-        .ok_or_else(|| "the eigenvector matrix of A is singular".to_string())?;
+        .ok_or(ReduceError::SingularEigenvectors)?;
     // Pair every complex eigenvalue with its conjugate.
     let scale = lambda.iter().fold(0.0f64, |a, l| a.max(l.norm()));
     let mut used = vec![false; n];
@@ -563,12 +632,7 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Stri
                     .total_cmp(&(lambda[b] - l.conj()).norm())
             })
             .filter(|&j| (lambda[j] - l.conj()).norm() <= 1e-6 * l.norm())
-            .ok_or_else(|| {
-                format!(
-                    "the eigenvalue {} of A has no conjugate partner",
-                    fmt_eig(l)
-                )
-            })?;
+            .ok_or(ReduceError::NoConjugatePartner { eigenvalue: l })?;
         used[partner] = true;
         let (index, partner) = if l.im > 0.0 {
             (i, partner)
@@ -624,12 +688,10 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Stri
                 let wb = (vinv.row(i) * &bc).norm();
                 let re = lambda[i].re;
                 if re >= 0.0 {
-                    return Err(format!(
-                        "`--band` {band} rad/s would drop the eigenvalue {} with Re >= 0, whose \
-                         truncation error is unbounded; allowed: a band >= {:.6} rad/s (its |λ|)",
-                        fmt_eig(lambda[i]),
-                        lambda[i].norm()
-                    ));
+                    return Err(ReduceError::DropsUnstable {
+                        band,
+                        eigenvalue: lambda[i],
+                    });
                 }
                 bound += cv * wb / re.abs();
                 dropped.push(lambda[i]);
@@ -640,17 +702,16 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Stri
         }
     }
     if kept_cols == 0 {
-        return Err(format!(
-            "`--band` {band} rad/s keeps no eigenmode: the slowest has |λ| = {:.6} rad/s; \
-             allowed: a band >= that",
-            modes.first().map(|m| lambda[m.index].norm()).unwrap_or(0.0)
-        ));
+        return Err(ReduceError::KeepsNothing {
+            band,
+            slowest: modes.first().map(|m| lambda[m.index].norm()).unwrap_or(0.0),
+        });
     }
     let tinv = t
         .clone()
         .lu()
         .try_inverse()
-        .ok_or_else(|| "the real modal basis of A is singular".to_string())?;
+        .ok_or(ReduceError::SingularModalBasis)?;
     let r = kept_cols;
     let am = &tinv * &ss.a * &t;
     let bm = &tinv * &ss.b;
@@ -684,7 +745,7 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Stri
 }
 
 /// Runs `method` on `ss`.
-pub fn reduce(ss: &StateSpace, method: Truncation) -> Result<ReducedModel, String> {
+pub fn reduce(ss: &StateSpace, method: Truncation) -> Result<ReducedModel, ReduceError> {
     match method {
         Truncation::Balanced { order } => balanced_truncation(ss, order),
         Truncation::Modal { band } => modal_truncation(ss, band),
@@ -754,5 +815,123 @@ mod tests {
         assert!(red.measured.max_error <= red.error_bound * (1.0 + 1e-9));
         assert!(modal_truncation(&ss, 1.0).is_err());
         assert!(modal_truncation(&ss, -1.0).is_err());
+    }
+
+    /// x' = a x + b u, y = c x (one state, input and output).
+    fn scalar(a: f64, b: f64, c: f64) -> StateSpace {
+        let one = |v: f64| DMatrix::from_element(1, 1, v);
+        let sig = |n: &str| Signal {
+            name: n.into(),
+            unit: "1".into(),
+        };
+        StateSpace {
+            a: one(a),
+            b: one(b),
+            c: one(c),
+            d: one(0.0),
+            states: vec![sig("x")],
+            inputs: vec![sig("u")],
+            outputs: vec![sig("y")],
+        }
+    }
+
+    fn message<T>(r: Result<T, ReduceError>) -> String {
+        r.err().expect("an error").to_string()
+    }
+
+    #[test]
+    fn export_schur_refuses_empty_and_non_finite_a() {
+        assert_eq!(
+            message(complex_schur(&DMatrix::zeros(0, 0))),
+            "A must be square and non-empty, got 0 x 0"
+        );
+        assert_eq!(
+            message(complex_schur(&DMatrix::from_element(2, 2, f64::NAN))),
+            "A has a non-finite entry"
+        );
+    }
+
+    #[test]
+    fn export_lyapunov_refuses_wrong_q_and_singular_equations() {
+        let a = DMatrix::from_element(1, 1, 0.0);
+        assert_eq!(
+            message(lyapunov(&a, &DMatrix::zeros(2, 3))),
+            "Q must be 1 x 1, got 2 x 3"
+        );
+        assert_eq!(
+            message(lyapunov(&a, &DMatrix::identity(1, 1))),
+            "the Lyapunov equation is singular: eigenvalues 0.000000 + 0.000000i and \
+             0.000000 + 0.000000i of A satisfy λ_i + conj(λ_j) = 0 (an eigenvalue on the \
+             imaginary axis or a pair mirrored about it)"
+        );
+    }
+
+    #[test]
+    fn export_frequency_response_refuses_a_pole_on_the_axis() {
+        assert_eq!(
+            message(frequency_response(&scalar(0.0, 1.0, 1.0), 0.0)),
+            "iω I - A is singular at ω = 0 rad/s (a pole on the axis)"
+        );
+    }
+
+    #[test]
+    fn export_balanced_refusals_name_the_allowed_orders() {
+        assert_eq!(
+            message(balanced_truncation(&toy(), 5)),
+            "`--order` must be between 1 and 4 (the number of states of the model), got 5"
+        );
+        assert_eq!(
+            message(balanced_truncation(&scalar(1.0, 1.0, 1.0), 1)),
+            "`--reduce balanced` needs a stable A (the gramians exist only then), but A has \
+             eigenvalues with Re >= 0: 1.000000 + 0.000000i (1/s); allowed: a flight condition \
+             below the flutter and divergence speeds, or `--reduce modal --band RAD_PER_S`"
+        );
+        // The second state is neither controllable nor observable.
+        let mut ss = toy();
+        ss.a = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![-1.0, -2.0]));
+        ss.b = DMatrix::from_row_slice(2, 1, &[1.0, 0.0]);
+        ss.c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
+        ss.d = DMatrix::zeros(1, 1);
+        assert_eq!(
+            message(balanced_truncation(&ss, 2)),
+            "`--order` 2 exceeds the numerically minimal order 1 of the model (Hankel singular \
+             values below 2.2e-16 of the largest); allowed: 1..=1"
+        );
+    }
+
+    #[test]
+    fn export_modal_refusals_name_the_allowed_bands() {
+        assert_eq!(
+            message(modal_truncation(&toy(), f64::NAN)),
+            "`--band` must be a positive, finite frequency in rad/s (the modes with |λ| <= band \
+             are kept), got NaN"
+        );
+        assert_eq!(
+            message(modal_truncation(&scalar(2.0, 1.0, 1.0), 1.5)),
+            "`--band` 1.5 rad/s would drop the eigenvalue 2.000000 + 0.000000i with Re >= 0, \
+             whose truncation error is unbounded; allowed: a band >= 2.000000 rad/s (its |λ|)"
+        );
+        assert_eq!(
+            message(modal_truncation(&scalar(-3.0, 1.0, 1.0), 1.0)),
+            "`--band` 1 rad/s keeps no eigenmode: the slowest has |λ| = 3.000000 rad/s; \
+             allowed: a band >= that"
+        );
+        // A Jordan block: one eigenvector for the double eigenvalue -1.
+        let mut ss = toy();
+        ss.a = DMatrix::from_row_slice(2, 2, &[-1.0, 1.0, 0.0, -1.0]);
+        ss.b = DMatrix::identity(2, 2);
+        ss.c = DMatrix::identity(2, 2);
+        let err = modal_truncation(&ss, 10.0).unwrap_err();
+        let ReduceError::Defective { condition } = err else {
+            panic!("{err}")
+        };
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "`--reduce modal` needs a diagonalizable A, but its eigenvector matrix has \
+                 condition number {condition:.3e} (a defective or nearly defective eigenvalue); \
+                 allowed: `--reduce balanced --order N`"
+            )
+        );
     }
 }

@@ -624,7 +624,7 @@ fn bad_input_is_an_error_naming_the_option() {
         err.contains("--order") && err.contains("between 1 and 22"),
         "{err}"
     );
-    let err = modal_truncation(&b.model, 1.0).unwrap_err();
+    let err = modal_truncation(&b.model, 1.0).unwrap_err().to_string();
     assert!(
         err.contains("--band") && err.contains("keeps no eigenmode"),
         "{err}"
@@ -632,7 +632,7 @@ fn bad_input_is_an_error_naming_the_option() {
     // An unstable A is refused by balanced truncation, naming its eigenvalues.
     let mut unstable = b.model.clone();
     unstable.a += DMatrix::identity(22, 22) * 2.0;
-    let err = balanced_truncation(&unstable, 4).unwrap_err();
+    let err = balanced_truncation(&unstable, 4).unwrap_err().to_string();
     let rightmost = doublet::statespace::max_real_part(&unstable.a);
     assert!(rightmost > 0.0);
     assert!(
