@@ -595,19 +595,58 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Redu
     }
     let n = ss.a.nrows();
     let (lambda, v) = eigenvectors(&ss.a)?;
-    let sv = v.clone().svd(false, false).singular_values;
-    let smax = sv.iter().fold(0.0f64, |a, &b| a.max(b));
-    let smin = sv.iter().fold(f64::INFINITY, |a, &b| a.min(b));
-    let cond = smax / smin;
+    let cond = condition_number(&v);
     if cond.is_nan() || cond >= 1e10 {
         return Err(ReduceError::Defective { condition: cond });
     }
+    // The rows w_iᵀ of V⁻¹ (the left eigenvectors) enter the error bound.
     let vinv = v
         .clone()
         .lu()
         .try_inverse()
         .ok_or(ReduceError::SingularEigenvectors)?;
-    // Pair every complex eigenvalue with its conjugate.
+    let modes = real_modes(&lambda)?;
+    let basis = modal_basis(&lambda, &v, &modes, band);
+    let bound = modal_bound(ss, &lambda, &v, &vinv, &basis.dropped, band)?;
+    if basis.kept_columns == 0 {
+        return Err(ReduceError::KeepsNothing {
+            band,
+            slowest: modes.first().map(|m| lambda[m.index].norm()).unwrap_or(0.0),
+        });
+    }
+    let r = basis.kept_columns;
+    let model = modal_model(ss, &basis.t, r)?;
+    let measured = measure_reduced(ss, &model, &lambda, &basis.kept)?;
+    Ok(ReducedModel {
+        method: Truncation::Modal { band },
+        original_order: n,
+        order: r,
+        band: [0.0, band],
+        band_rule: "the eigenmodes with |λ| <= band are kept exactly".into(),
+        error_bound: bound,
+        error_bound_formula: "Σ dropped ||C v_i|| ||w_iᵀ B|| / |Re λ_i| (diagonalizable A)",
+        measured,
+        hankel_singular_values: None,
+        lyapunov_residuals: None,
+        eigenvector_condition: Some(cond),
+        kept_eigenvalues: basis.kept,
+        dropped_eigenvalues: basis.dropped.iter().map(|&i| lambda[i]).collect(),
+        model,
+    })
+}
+
+/// Condition number σ_max / σ_min of the eigenvector matrix V.
+fn condition_number(v: &CMat) -> f64 {
+    let sv = v.clone().svd(false, false).singular_values;
+    let smax = sv.iter().fold(0.0f64, |a, &b| a.max(b));
+    let smin = sv.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+    smax / smin
+}
+
+/// The real modes of the eigenvalues `lambda` of a real A, each complex eigenvalue paired
+/// with its conjugate, in increasing |λ|.
+fn real_modes(lambda: &[Complex64]) -> Result<Vec<RealMode>, ReduceError> {
+    let n = lambda.len();
     let scale = lambda.iter().fold(0.0f64, |a, l| a.max(l.norm()));
     let mut used = vec![false; n];
     let mut modes = Vec::new();
@@ -624,15 +663,7 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Redu
             });
             continue;
         }
-        let partner = (0..n)
-            .filter(|&j| !used[j])
-            .min_by(|&a, &b| {
-                (lambda[a] - l.conj())
-                    .norm()
-                    .total_cmp(&(lambda[b] - l.conj()).norm())
-            })
-            .filter(|&j| (lambda[j] - l.conj()).norm() <= 1e-6 * l.norm())
-            .ok_or(ReduceError::NoConjugatePartner { eigenvalue: l })?;
+        let partner = conjugate_partner(lambda, &used, l)?;
         used[partner] = true;
         let (index, partner) = if l.im > 0.0 {
             (i, partner)
@@ -645,103 +676,144 @@ pub fn modal_truncation(ss: &StateSpace, band: f64) -> Result<ReducedModel, Redu
         });
     }
     modes.sort_by(|a, b| lambda[a.index].norm().total_cmp(&lambda[b.index].norm()));
-    // The real modal basis T; T⁻¹ A T is block diagonal.
-    let mut t = DMatrix::<f64>::zeros(n, n);
+    Ok(modes)
+}
+
+/// The unused eigenvalue nearest conj(l), if within 1e-6 |l| of it.
+fn conjugate_partner(
+    lambda: &[Complex64],
+    used: &[bool],
+    l: Complex64,
+) -> Result<usize, ReduceError> {
+    (0..lambda.len())
+        .filter(|&j| !used[j])
+        .min_by(|&a, &b| {
+            (lambda[a] - l.conj())
+                .norm()
+                .total_cmp(&(lambda[b] - l.conj()).norm())
+        })
+        .filter(|&j| (lambda[j] - l.conj()).norm() <= 1e-6 * l.norm())
+        .ok_or(ReduceError::NoConjugatePartner { eigenvalue: l })
+}
+
+/// The real modal basis T (T⁻¹ A T block diagonal) in the order of the modes, and which
+/// eigenvalues the band keeps.
+struct ModalBasis {
+    t: DMatrix<f64>,
+    /// The kept modes' columns of T: the leading ones (the modes go in increasing |λ|).
+    kept_columns: usize,
+    kept: Vec<Complex64>,
+    /// Indices of the dropped eigenvalues, in the order of the modes.
+    dropped: Vec<usize>,
+}
+
+fn modal_basis(lambda: &[Complex64], v: &CMat, modes: &[RealMode], band: f64) -> ModalBasis {
+    let n = v.nrows();
+    let mut basis = ModalBasis {
+        t: DMatrix::zeros(n, n),
+        kept_columns: 0,
+        kept: Vec::new(),
+        dropped: Vec::new(),
+    };
     let mut col = 0;
-    let mut kept_cols = 0;
-    let (mut kept, mut dropped) = (Vec::new(), Vec::new());
-    let mut bound = 0.0;
-    let cc = complex(&ss.c);
-    let bc = complex(&ss.b);
-    for m in &modes {
-        let l = lambda[m.index];
-        let vi = v.column(m.index);
-        let keep = l.norm() <= band;
-        match m.partner {
-            None => {
-                // v of a real eigenvalue of a real A is a complex multiple of a real vector:
-                // turn its largest component real.
-                let big = vi.iter().fold(Complex64::new(0.0, 0.0), |a, &b| {
-                    if b.norm() > a.norm() { b } else { a }
-                });
-                let phase = big.conj() / big.norm();
-                for r in 0..n {
-                    t[(r, col)] = (vi[r] * phase).re;
-                }
-                col += 1;
-            }
-            Some(_) => {
-                for r in 0..n {
-                    t[(r, col)] = vi[r].re;
-                    t[(r, col + 1)] = vi[r].im;
-                }
-                col += 2;
-            }
-        }
-        let members: Vec<usize> = std::iter::once(m.index).chain(m.partner).collect();
-        for &i in &members {
+    for m in modes {
+        let keep = lambda[m.index].norm() <= band;
+        col += real_columns(v, m, &mut basis.t, col);
+        for i in std::iter::once(m.index).chain(m.partner) {
             if keep {
-                kept.push(lambda[i]);
+                basis.kept.push(lambda[i]);
             } else {
-                // ||C v_i|| ||w_iᵀ B|| / |Re λ_i| (module documentation).
-                let cv = (&cc * v.column(i)).norm();
-                let wb = (vinv.row(i) * &bc).norm();
-                let re = lambda[i].re;
-                if re >= 0.0 {
-                    return Err(ReduceError::DropsUnstable {
-                        band,
-                        eigenvalue: lambda[i],
-                    });
-                }
-                bound += cv * wb / re.abs();
-                dropped.push(lambda[i]);
+                basis.dropped.push(i);
             }
         }
         if keep {
-            kept_cols = col;
+            basis.kept_columns = col;
         }
     }
-    if kept_cols == 0 {
-        return Err(ReduceError::KeepsNothing {
-            band,
-            slowest: modes.first().map(|m| lambda[m.index].norm()).unwrap_or(0.0),
-        });
+    basis
+}
+
+/// Writes the real columns of mode `m` into `t` from column `col` on and returns their
+/// number: the eigenvector of a real eigenvalue made real, or [Re v, Im v] of a pair.
+fn real_columns(v: &CMat, m: &RealMode, t: &mut DMatrix<f64>, col: usize) -> usize {
+    let vi = v.column(m.index);
+    if m.partner.is_some() {
+        for r in 0..v.nrows() {
+            t[(r, col)] = vi[r].re;
+            t[(r, col + 1)] = vi[r].im;
+        }
+        return 2;
     }
+    // v of a real eigenvalue of a real A is a complex multiple of a real vector: turn its
+    // largest component real.
+    let big = vi.iter().fold(Complex64::new(0.0, 0.0), |a, &b| {
+        if b.norm() > a.norm() { b } else { a }
+    });
+    let phase = big.conj() / big.norm();
+    for r in 0..v.nrows() {
+        t[(r, col)] = (vi[r] * phase).re;
+    }
+    1
+}
+
+/// The a-priori bound Σ_dropped ||C v_i|| ||w_iᵀ B|| / |Re λ_i| (module documentation); an
+/// eigenvalue of Re >= 0 cannot be dropped (its term is unbounded).
+fn modal_bound(
+    ss: &StateSpace,
+    lambda: &[Complex64],
+    v: &CMat,
+    vinv: &CMat,
+    dropped: &[usize],
+    band: f64,
+) -> Result<f64, ReduceError> {
+    let cc = complex(&ss.c);
+    let bc = complex(&ss.b);
+    let mut bound = 0.0;
+    for &i in dropped {
+        let cv = (&cc * v.column(i)).norm();
+        let wb = (vinv.row(i) * &bc).norm();
+        let re = lambda[i].re;
+        if re >= 0.0 {
+            return Err(ReduceError::DropsUnstable {
+                band,
+                eigenvalue: lambda[i],
+            });
+        }
+        bound += cv * wb / re.abs();
+    }
+    Ok(bound)
+}
+
+/// (T⁻¹ A T, T⁻¹ B, C T) on the first r columns of the real modal basis T (the kept modes).
+fn modal_model(ss: &StateSpace, t: &DMatrix<f64>, r: usize) -> Result<StateSpace, ReduceError> {
     let tinv = t
         .clone()
         .lu()
         .try_inverse()
         .ok_or(ReduceError::SingularModalBasis)?;
-    let r = kept_cols;
-    let am = &tinv * &ss.a * &t;
+    let am = &tinv * &ss.a * t;
     let bm = &tinv * &ss.b;
-    let cm = &ss.c * &t;
-    let model = reduced_model(
+    let cm = &ss.c * t;
+    Ok(reduced_model(
         ss,
         am.view((0, 0), (r, r)).into_owned(),
         bm.rows(0, r).into_owned(),
         cm.columns(0, r).into_owned(),
         "mode",
-    );
-    let mut all = lambda.clone();
-    all.extend(kept.iter().copied());
-    let measured = measure(ss, &model, &frequency_grid(&all))?;
-    Ok(ReducedModel {
-        method: Truncation::Modal { band },
-        original_order: n,
-        order: r,
-        band: [0.0, band],
-        band_rule: "the eigenmodes with |λ| <= band are kept exactly".into(),
-        error_bound: bound,
-        error_bound_formula: "Σ dropped ||C v_i|| ||w_iᵀ B|| / |Re λ_i| (diagonalizable A)",
-        measured,
-        hankel_singular_values: None,
-        lyapunov_residuals: None,
-        eigenvector_condition: Some(cond),
-        kept_eigenvalues: kept,
-        dropped_eigenvalues: dropped,
-        model,
-    })
+    ))
+}
+
+/// The error of `reduced` on the frequency grid of the full model's eigenvalues and the
+/// reduced one's.
+fn measure_reduced(
+    full: &StateSpace,
+    reduced: &StateSpace,
+    full_eigenvalues: &[Complex64],
+    reduced_eigenvalues: &[Complex64],
+) -> Result<Measured, ReduceError> {
+    let mut all = full_eigenvalues.to_vec();
+    all.extend(reduced_eigenvalues.iter().copied());
+    measure(full, reduced, &frequency_grid(&all))
 }
 
 /// Runs `method` on `ss`.
