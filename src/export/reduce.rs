@@ -500,34 +500,11 @@ pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<ReducedModel
         });
     }
     let g = gramians(ss)?;
-    let lc = psd_factor(&g.p);
-    let lo = psd_factor(&g.q);
-    // Loᵀ Lc = U Σ Vᵀ; σ_i are the Hankel singular values (sorted decreasing by nalgebra).
-    let svd = (lo.transpose() * &lc).svd(true, true);
-    let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-        return Err(ReduceError::SvdFailed);
-    };
-    let hsv: Vec<f64> = svd.singular_values.iter().copied().collect();
-    if hsv[order - 1] <= f64::EPSILON * hsv[0] {
-        let minimal = hsv.iter().filter(|s| **s > f64::EPSILON * hsv[0]).count();
-        return Err(ReduceError::OrderAboveMinimal { order, minimal });
-    }
-    let s = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
-        order,
-        hsv[..order].iter().map(|v| 1.0 / v.sqrt()),
-    ));
-    let tr = &lc * vt.rows(0, order).transpose() * &s;
-    let wr = &lo * u.columns(0, order) * &s;
-    let ar = wr.transpose() * &ss.a * &tr;
-    let br = wr.transpose() * &ss.b;
-    let cr = &ss.c * &tr;
-    let model = reduced_model(ss, ar, br, cr, "balanced");
+    let (model, hsv) = square_root_balancing(ss, &g, order)?;
     // Enns / Glover: ||G - G_r||∞ <= 2 Σ_{i>r} σ_i.
     let bound = 2.0 * hsv[order..].iter().sum::<f64>();
     let kept = eigenvalues(&model.a)?;
-    let mut all = eigs.clone();
-    all.extend(kept.iter().copied());
-    let measured = measure(ss, &model, &frequency_grid(&all))?;
+    let measured = measure_reduced(ss, &model, &eigs, &kept)?;
     Ok(ReducedModel {
         method: Truncation::Balanced { order },
         original_order: n,
@@ -546,6 +523,39 @@ pub fn balanced_truncation(ss: &StateSpace, order: usize) -> Result<ReducedModel
         kept_eigenvalues: kept,
         model,
     })
+}
+
+/// The balanced model of `order` states by the square-root method (module documentation),
+/// and the Hankel singular values σ_i of the full model (decreasing).
+fn square_root_balancing(
+    ss: &StateSpace,
+    g: &Gramians,
+    order: usize,
+) -> Result<(StateSpace, Vec<f64>), ReduceError> {
+    let lc = psd_factor(&g.p);
+    let lo = psd_factor(&g.q);
+    // Loᵀ Lc = U Σ Vᵀ; σ_i are the Hankel singular values (sorted decreasing by nalgebra).
+    let svd = (lo.transpose() * &lc).svd(true, true);
+    let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
+        return Err(ReduceError::SvdFailed);
+    };
+    let hsv: Vec<f64> = svd.singular_values.iter().copied().collect();
+    if hsv[order - 1] <= f64::EPSILON * hsv[0] {
+        let minimal = hsv.iter().filter(|s| **s > f64::EPSILON * hsv[0]).count();
+        return Err(ReduceError::OrderAboveMinimal { order, minimal });
+    }
+    // T_r = Lc V_r Σ_r^(-1/2), W_r = Lo U_r Σ_r^(-1/2): W_rᵀ T_r = I.
+    let s = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+        order,
+        hsv[..order].iter().map(|v| 1.0 / v.sqrt()),
+    ));
+    let tr = &lc * vt.rows(0, order).transpose() * &s;
+    let wr = &lo * u.columns(0, order) * &s;
+    // (W_rᵀ A T_r, W_rᵀ B, C T_r, D).
+    let ar = wr.transpose() * &ss.a * &tr;
+    let br = wr.transpose() * &ss.b;
+    let cr = &ss.c * &tr;
+    Ok((reduced_model(ss, ar, br, cr, "balanced"), hsv))
 }
 
 /// Right eigenvectors of A (unit columns) with its eigenvalues, from the complex Schur form:
