@@ -15,10 +15,10 @@ use num_complex::Complex64;
 use super::FlutterCase;
 use super::{Branch, Crossing, MethodResult, bisect, damping_of, substeps};
 use crate::rfa::Fit;
-use crate::statespace::{self, Flight};
+use crate::statespace::{self, AssemblyError, Flight};
 
 /// The eigenvalues of A at airspeed u (1/s).
-pub fn roots_at(case: &FlutterCase, fit: &Fit, u: f64) -> Result<Vec<Complex64>, String> {
+pub fn roots_at(case: &FlutterCase, fit: &Fit, u: f64) -> Result<Vec<Complex64>, AssemblyError> {
     let plant = case.plant;
     // The altitude only sets the CS-25 gust velocity and the logs; A does not depend on it.
     let flight = Flight {
@@ -34,8 +34,7 @@ pub fn roots_at(case: &FlutterCase, fit: &Fit, u: f64) -> Result<Vec<Complex64>,
         &plant.scales,
         &flight,
         case.units,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     Ok(model.a.complex_eigenvalues().iter().copied().collect())
 }
 
@@ -86,11 +85,11 @@ impl Track {
     }
 }
 
-fn step(
+fn step<E>(
     track: &Track,
     u: f64,
-    solve: &impl Fn(f64) -> Result<Vec<Complex64>, String>,
-) -> Result<Track, String> {
+    solve: &impl Fn(f64) -> Result<Vec<Complex64>, E>,
+) -> Result<Track, E> {
     let roots = assign(&solve(u)?, &track.predict(u));
     Ok(Track {
         u,
@@ -99,12 +98,12 @@ fn step(
     })
 }
 
-fn advance(
+fn advance<E>(
     track: &Track,
     u: f64,
     steps: usize,
-    solve: &impl Fn(f64) -> Result<Vec<Complex64>, String>,
-) -> Result<Track, String> {
+    solve: &impl Fn(f64) -> Result<Vec<Complex64>, E>,
+) -> Result<Track, E> {
     let mut t = track.clone();
     for v in substeps(track.u, u, steps) {
         t = step(&t, v, solve)?;
@@ -118,19 +117,19 @@ pub fn solve(
     fit: &Fit,
     airspeeds: &[f64],
     in_vacuo: &[f64],
-) -> Result<MethodResult, String> {
+) -> Result<MethodResult, AssemblyError> {
     let solve = |u: f64| roots_at(case, fit, u);
     track_branches(&solve, airspeeds, in_vacuo, &case.plant.structure.names)
 }
 
 /// The tracking and bisection of [`solve`], for any root solver (also used by [`super::pk`]'s
 /// tests for comparison).
-pub fn track_branches(
-    solve: &impl Fn(f64) -> Result<Vec<Complex64>, String>,
+pub fn track_branches<E: std::fmt::Display>(
+    solve: &impl Fn(f64) -> Result<Vec<Complex64>, E>,
     airspeeds: &[f64],
     in_vacuo: &[f64],
     names: &[String],
-) -> Result<MethodResult, String> {
+) -> Result<MethodResult, E> {
     let u0 = 0.05 * airspeeds[0];
     let start = Track {
         u: u0,

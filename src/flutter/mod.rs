@@ -43,7 +43,7 @@ pub enum FlutterError {
     Fit(RfaError),
     /// The state space of the eigen method at an airspeed.
     #[error("{0}")]
-    Eigen(String),
+    Eigen(crate::statespace::AssemblyError),
     /// The p-k model of the samples.
     #[error("{0}")]
     Pk(String),

@@ -177,7 +177,7 @@ impl Validator<'_> {
         let dir = self.file.parent().unwrap_or(Path::new("."));
         let path = crate::files::resolve_inside(dir, gain_file)
             .map_err(|m| self.error("feedback.gain_file", m))?;
-        GainFile::read(&path).map_err(|m| self.error("feedback.gain_file", m))
+        GainFile::read(&path).map_err(|e| self.error("feedback.gain_file", e.to_string()))
     }
 
     /// A true airspeed: finite and > 0.

@@ -31,5 +31,8 @@ pub enum PipelineError {
     },
     /// The feedback gains do not fit the model.
     #[error("{}: `feedback.gain_file`: {error}", file.display())]
-    Feedback { file: PathBuf, error: String },
+    Feedback {
+        file: PathBuf,
+        error: crate::statespace::feedback::FeedbackError,
+    },
 }

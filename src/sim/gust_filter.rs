@@ -22,15 +22,23 @@ use crate::statespace::{GUST_INPUTS, Signal, StateSpace};
 /// Name of the white-noise input.
 pub const NOISE_INPUT: &str = "turbulence.noise";
 
+/// The model has no gust inputs to put the filter on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the model's first inputs are not the gust inputs")]
+pub struct NoGustInputs;
+
 /// The model with the filter in series on its gust inputs (the first three inputs).
-pub fn with_turbulence(model: &StateSpace, filter: &ShapingFilter) -> Result<StateSpace, String> {
+pub fn with_turbulence(
+    model: &StateSpace,
+    filter: &ShapingFilter,
+) -> Result<StateSpace, NoGustInputs> {
     if model.inputs.len() < 3
         || model.inputs[..3]
             .iter()
             .zip(GUST_INPUTS)
             .any(|(s, n)| s.name != n)
     {
-        return Err("the model's first inputs are not the gust inputs".into());
+        return Err(NoGustInputs);
     }
     let (nx, nu, ny) = (model.states.len(), model.inputs.len(), model.outputs.len());
     let m = filter.a.nrows();

@@ -12,7 +12,7 @@
 //! command inputs are the values fed, so the open-loop model.json still reproduces the log.
 //! The continuous closed loop A + B_c K C_s (C_s the rows read) gives the stability margin.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{DMatrix, DVector};
 use serde::Deserialize;
@@ -32,46 +32,78 @@ pub struct GainFile {
 
 impl GainFile {
     /// Reads and shape-checks a gain file; the error names the file.
-    pub fn read(path: &Path) -> Result<GainFile, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read the gain file: {e}", path.display()))?;
-        let g: GainFile = serde_json::from_str(&text).map_err(|e| {
-            format!(
-                "{}: {e}; expected {{\"inputs\": [..], \"outputs\": [..] or \"states\": [..], \"K\": [[..], ..]}}",
-                path.display()
-            )
+    pub fn read(path: &Path) -> Result<GainFile, FeedbackError> {
+        let file = || path.to_path_buf();
+        let text = std::fs::read_to_string(path).map_err(|e| FeedbackError::Read {
+            file: file(),
+            error: e.to_string(),
+        })?;
+        let g: GainFile = serde_json::from_str(&text).map_err(|e| FeedbackError::Json {
+            file: file(),
+            error: e.to_string(),
         })?;
         let sources = match (&g.outputs, &g.states) {
             (Some(o), None) => o.len(),
             (None, Some(s)) => s.len(),
-            _ => {
-                return Err(format!(
-                    "{}: give either \"outputs\" or \"states\" (the signals K multiplies)",
-                    path.display()
-                ));
-            }
+            _ => return Err(FeedbackError::Sources { file: file() }),
         };
         if g.k.len() != g.inputs.len() || g.k.iter().any(|r| r.len() != sources) {
-            return Err(format!(
-                "{}: \"K\" must be {} x {} (inputs x {}), one row per input",
-                path.display(),
-                g.inputs.len(),
-                sources,
-                if g.outputs.is_some() {
+            return Err(FeedbackError::Shape {
+                file: file(),
+                rows: g.inputs.len(),
+                columns: sources,
+                of: if g.outputs.is_some() {
                     "outputs"
                 } else {
                     "states"
-                }
-            ));
+                },
+            });
         }
         if let Some(bad) = g.k.iter().flatten().find(|v| !v.is_finite()) {
-            return Err(format!(
-                "{}: \"K\" entries must be finite, got {bad}",
-                path.display()
-            ));
+            return Err(FeedbackError::NotFinite {
+                file: file(),
+                value: *bad,
+            });
         }
         Ok(g)
     }
+}
+
+/// What is wrong with a gain file, alone or against the model.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FeedbackError {
+    #[error("{}: cannot read the gain file: {error}", file.display())]
+    Read { file: PathBuf, error: String },
+    #[error(
+        "{}: {error}; expected {{\"inputs\": [..], \"outputs\": [..] or \"states\": [..], \"K\": [[..], ..]}}",
+        file.display()
+    )]
+    Json { file: PathBuf, error: String },
+    #[error(
+        "{}: give either \"outputs\" or \"states\" (the signals K multiplies)",
+        file.display()
+    )]
+    Sources { file: PathBuf },
+    #[error("{}: \"K\" must be {rows} x {columns} (inputs x {of}), one row per input", file.display())]
+    Shape {
+        file: PathBuf,
+        rows: usize,
+        columns: usize,
+        of: &'static str,
+    },
+    #[error("{}: \"K\" entries must be finite, got {value}", file.display())]
+    NotFinite { file: PathBuf, value: f64 },
+    #[error("gain file input `{name}` is not a command input; allowed: {allowed}")]
+    NotACommand { name: String, allowed: String },
+    #[error("gain file: no \"outputs\" nor \"states\"")]
+    NoSources,
+    #[error("gain file signal `{name}` is not in the model; allowed: {allowed}")]
+    UnknownSignal { name: String, allowed: String },
+    #[error(
+        "gain file output `{name}` depends directly on a command (D != 0): an algebraic loop; \
+         feed back outputs without feedthrough (e.g. rates, deflections) or states"
+    )]
+    AlgebraicLoop { name: String },
 }
 
 /// A gain file resolved against a model.
@@ -88,7 +120,7 @@ pub struct Feedback {
 impl Feedback {
     /// Checks the names against the model (commands only, outputs free of command
     /// feedthrough).
-    pub fn resolve(g: &GainFile, model: &StateSpace) -> Result<Feedback, String> {
+    pub fn resolve(g: &GainFile, model: &StateSpace) -> Result<Feedback, FeedbackError> {
         let (nx, nu) = (model.states.len(), model.inputs.len());
         let mut inputs = Vec::new();
         for name in &g.inputs {
@@ -103,33 +135,29 @@ impl Feedback {
                     .filter(|s| s.name.starts_with("command."))
                     .map(|s| s.name.as_str())
                     .collect();
-                return Err(format!(
-                    "gain file input `{name}` is not a command input; allowed: {}",
-                    allowed.join(", ")
-                ));
+                return Err(FeedbackError::NotACommand {
+                    name: name.clone(),
+                    allowed: allowed.join(", "),
+                });
             };
             inputs.push(i);
         }
         let (names, list): (&[String], Vec<&str>) = match (&g.outputs, &g.states) {
             (Some(o), _) => (o, model.outputs.iter().map(|s| s.name.as_str()).collect()),
             (_, Some(s)) => (s, model.states.iter().map(|s| s.name.as_str()).collect()),
-            _ => return Err("gain file: no \"outputs\" nor \"states\"".into()),
+            _ => return Err(FeedbackError::NoSources),
         };
         let mut read = DMatrix::zeros(names.len(), nx + nu);
         for (r, name) in names.iter().enumerate() {
             let Some(i) = list.iter().position(|n| n == name) else {
-                return Err(format!(
-                    "gain file signal `{name}` is not in the model; allowed: {}",
-                    list.join(", ")
-                ));
+                return Err(FeedbackError::UnknownSignal {
+                    name: name.clone(),
+                    allowed: list.join(", "),
+                });
             };
             if g.outputs.is_some() {
                 if inputs.iter().any(|&c| model.d[(i, c)] != 0.0) {
-                    return Err(format!(
-                        "gain file output `{name}` depends directly on a command (D != 0): an \
-                         algebraic loop; feed back outputs without feedthrough (e.g. rates, \
-                         deflections) or states"
-                    ));
+                    return Err(FeedbackError::AlgebraicLoop { name: name.clone() });
                 }
                 read.view_mut((r, 0), (1, nx)).copy_from(&model.c.row(i));
                 read.view_mut((r, nx), (1, nu)).copy_from(&model.d.row(i));
