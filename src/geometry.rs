@@ -224,6 +224,108 @@ impl Mesh {
     pub fn total_area(&self) -> f64 {
         self.elements.iter().map(|e| e.area).sum()
     }
+
+    /// Two lifting sheets (a surface, or a mirrored surface's image) that cover the same
+    /// planform: a pair of elements of different sheets whose areas overlap by more than
+    /// 1e-6 of the smaller (lower index first). Sheets that only share an edge (a wing and its
+    /// image at y = 0, a surface split along a line) do not overlap.
+    pub fn overlap(&self) -> Option<(usize, usize)> {
+        let sheet = |e: &Element| (e.surface, e.image_of.is_some());
+        let mut sheets: Vec<(usize, bool)> = self.elements.iter().map(sheet).collect();
+        sheets.sort();
+        sheets.dedup();
+        let members = |s: (usize, bool)| -> Vec<(usize, &Element)> {
+            self.elements
+                .iter()
+                .enumerate()
+                .filter(|(_, e)| sheet(e) == s)
+                .collect()
+        };
+        for (i, &a) in sheets.iter().enumerate() {
+            for &b in &sheets[i + 1..] {
+                let (ma, mb) = (members(a), members(b));
+                if apart(&bounding_box(&ma), &bounding_box(&mb)) {
+                    continue;
+                }
+                for &(ia, ea) in &ma {
+                    let box_a = bounding_box(&[(ia, ea)]);
+                    for &(ib, eb) in &mb {
+                        if apart(&box_a, &bounding_box(&[(ib, eb)])) {
+                            continue;
+                        }
+                        let common = intersection_area(&ea.corners, &eb.corners);
+                        if common > 1e-6 * ea.area.min(eb.area) {
+                            return Some((ia.min(ib), ia.max(ib)));
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+/// [[x_min, y_min], [x_max, y_max]] of elements' corners.
+fn bounding_box(elements: &[(usize, &Element)]) -> [[f64; 2]; 2] {
+    let mut b = [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]];
+    for (_, e) in elements {
+        for c in e.corners {
+            for d in 0..2 {
+                b[0][d] = b[0][d].min(c[d]);
+                b[1][d] = b[1][d].max(c[d]);
+            }
+        }
+    }
+    b
+}
+
+/// Boxes that share no area (touching counts as apart).
+fn apart(a: &[[f64; 2]; 2], b: &[[f64; 2]; 2]) -> bool {
+    (0..2).any(|d| a[1][d] <= b[0][d] || b[1][d] <= a[0][d])
+}
+
+/// Area of the intersection of two convex quadrilaterals (either orientation; a collapsed
+/// side, as in a triangle, is allowed), by clipping `p` with each edge of `q`
+/// (Sutherland & Hodgman, "Reentrant polygon clipping", CACM 17(1), 1974).
+fn intersection_area(p: &[[f64; 2]; 4], q: &[[f64; 2]; 4]) -> f64 {
+    let signed = |poly: &[[f64; 2]]| -> f64 {
+        (0..poly.len())
+            .map(|i| {
+                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum::<f64>()
+            / 2.0
+    };
+    let orientation = signed(q).signum();
+    let mut polygon: Vec<[f64; 2]> = p.to_vec();
+    for i in 0..4 {
+        let (a, b) = (q[i], q[(i + 1) % 4]);
+        if a == b || polygon.is_empty() {
+            continue;
+        }
+        // > 0 on the inner side of the edge a -> b.
+        let side = |c: [f64; 2]| {
+            orientation * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+        };
+        let mut clipped = Vec::with_capacity(polygon.len() + 1);
+        for j in 0..polygon.len() {
+            let (c, d) = (polygon[j], polygon[(j + 1) % polygon.len()]);
+            let (sc, sd) = (side(c), side(d));
+            if sc >= 0.0 {
+                clipped.push(c);
+            }
+            if (sc >= 0.0) != (sd >= 0.0) {
+                let t = sc / (sc - sd);
+                clipped.push([c[0] + t * (d[0] - c[0]), c[1] + t * (d[1] - c[1])]);
+            }
+        }
+        polygon = clipped;
+    }
+    if polygon.len() < 3 {
+        return 0.0;
+    }
+    signed(&polygon).abs()
 }
 
 /// A trailing-edge control surface (Nastran AESURF): the elements of a surface aft of a hinge
@@ -309,6 +411,23 @@ pub fn uniform_divisions(n: usize) -> Vec<f64> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn intersection_areas_of_quadrilaterals() {
+        let square = |x: f64, y: f64| [[x, y], [x + 1.0, y], [x + 1.0, y + 1.0], [x, y + 1.0]];
+        let a = square(0.0, 0.0);
+        assert!((intersection_area(&a, &square(0.5, 0.0)) - 0.5).abs() < 1e-15);
+        assert!((intersection_area(&a, &square(0.5, 0.5)) - 0.25).abs() < 1e-15);
+        assert_eq!(intersection_area(&a, &square(1.0, 0.0)), 0.0);
+        assert_eq!(intersection_area(&a, &square(3.0, 0.0)), 0.0);
+        // Clockwise q, and a triangle (collapsed side): the lower-left half of the square.
+        let mut clockwise = a;
+        clockwise.reverse();
+        assert!((intersection_area(&a, &clockwise) - 1.0).abs() < 1e-15);
+        let triangle = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, 1.0]];
+        assert!((intersection_area(&square(0.0, 0.0), &triangle) - 0.5).abs() < 1e-15);
+        assert!((intersection_area(&triangle, &square(0.5, 0.0)) - 0.125).abs() < 1e-15);
+    }
+
     use super::*;
 
     fn wing(mirror: bool) -> SurfaceSpec {

@@ -99,6 +99,7 @@ pub mod aero;
 pub mod export;
 pub mod files;
 pub mod flutter;
+pub mod frequency;
 pub mod geometry;
 pub mod input;
 pub mod kernel;

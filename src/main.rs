@@ -68,6 +68,28 @@ enum Command {
         #[command(flatten)]
         report: Report,
     },
+    /// Frequency responses of the aeroelastic model at [frequency_response] frequencies_hz:
+    /// each input (gust per m/s, command per rad) to each output, solved directly with the
+    /// DPM's Q(ik) at k = ωb/U and from the state space `doublet run` integrates; writes
+    /// frf.json and a Bode plot (SVG) per pair.
+    Frf {
+        /// Scenario file (TOML) with [structure], [flight] (airspeed, density) and
+        /// [frequency_response] (frequencies_hz or f_min_hz/f_max_hz/n, inputs, outputs).
+        file: PathBuf,
+        #[command(flatten)]
+        report: Report,
+    },
+    /// Continuous-turbulence loads (CS 25.341(b)): A-bar and N0 of each output in the
+    /// [turbulence] spectrum by the direct DPM and the state-space routes, and the design
+    /// increment U_sigma A-bar; writes psd.json and psd.svg.
+    Psd {
+        /// Scenario file (TOML) with [structure], [flight] (airspeed, density, altitude) and
+        /// [turbulence] (model, scale, f_max_hz, tolerance, alleviation_factor or the weights,
+        /// design_speed, outputs).
+        file: PathBuf,
+        #[command(flatten)]
+        report: Report,
+    },
     /// Simulate the aeroelastic response in time: GAF over the [rfa] k list, Roger fit,
     /// state space of [structure] + actuators + aerodynamic lags at [flight], then
     /// [simulation] with the [gust] and [[command]] inputs; writes model.json (A, B, C, D),
@@ -131,6 +153,8 @@ fn main() -> ExitCode {
         Command::Flutter { file, report: r } => {
             cli::flutter::command(&file, r.json, r.out, r.no_files)
         }
+        Command::Frf { file, report: r } => cli::frequency::frf(&file, r.json, r.out, r.no_files),
+        Command::Psd { file, report: r } => cli::frequency::psd(&file, r.json, r.out, r.no_files),
         Command::Run {
             file,
             out,

@@ -6,6 +6,7 @@ pub mod aero;
 pub mod export;
 pub mod fit;
 pub mod flutter;
+pub mod frequency;
 pub mod progress;
 pub mod run;
 

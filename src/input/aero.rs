@@ -46,7 +46,34 @@ impl Validator<'_> {
                 format!("{count} elements in all; at most {MAX_ELEMENTS} are allowed"),
             ));
         }
-        Ok(Mesh::new(surfaces))
+        let mesh = Mesh::new(surfaces);
+        if let Some((a, b)) = mesh.overlap() {
+            let describe = |e: usize| {
+                let element = &mesh.elements[e];
+                let name = &mesh.surfaces[element.surface].name;
+                match element.image_of {
+                    Some(_) => format!("the mirror image of `{name}`"),
+                    None => format!("`{name}`"),
+                }
+            };
+            // The offender is the later surface (a surface's image counts as that surface).
+            let (a, b) = if mesh.elements[a].surface > mesh.elements[b].surface {
+                (b, a)
+            } else {
+                (a, b)
+            };
+            let surface = mesh.elements[b].surface;
+            return Err(self.error(
+                format!("surface[{surface}]"),
+                format!(
+                    "{} overlaps {}: two lifting surfaces in one place make the AIC singular; \
+                     remove one, or move it (a mirrored surface already has its image at -y)",
+                    describe(b),
+                    describe(a)
+                ),
+            ));
+        }
+        Ok(mesh)
     }
 
     /// `[[control_surface]]`: distinct names, limits on the mesh's element boundaries.

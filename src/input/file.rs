@@ -44,6 +44,50 @@ pub struct ScenarioFile {
     pub sweep: Option<toml::Value>,
     /// `doublet flutter` ([`crate::flutter`]).
     pub flutter: Option<FlutterInput>,
+    /// `doublet frf` ([`crate::frequency::response`]).
+    pub frequency_response: Option<FrequencyResponseInput>,
+    /// `doublet psd` ([`crate::frequency::turbulence`]).
+    pub turbulence: Option<TurbulenceInput>,
+}
+
+/// `[frequency_response]`: the frequencies (a list, or a log-spaced range), inputs and
+/// outputs of `doublet frf`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrequencyResponseInput {
+    pub frequencies_hz: Option<Vec<f64>>,
+    pub f_min_hz: Option<f64>,
+    pub f_max_hz: Option<f64>,
+    pub n: Option<i64>,
+    /// "gust" and `command.<surface>`; default all of them.
+    pub inputs: Option<Vec<String>>,
+    /// Default: every output of the run model.
+    pub outputs: Option<Vec<String>>,
+}
+
+/// `[turbulence]`: the continuous-turbulence spectrum of `doublet psd` and the flight profile
+/// alleviation factor of its design increment (the keys of `[gust]`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceInput {
+    /// "von_karman" (default) or "dryden".
+    pub model: Option<String>,
+    /// L, in the length unit; default 762 m (2500 ft).
+    pub scale: Option<f64>,
+    /// Upper limit of the integrals, Hz.
+    pub f_max_hz: f64,
+    /// Relative tolerance of the integrals; default 1e-4.
+    pub tolerance: Option<f64>,
+    /// "VC" (default: U_σref of CS 25.341(b)(3)(i)) or "VD" (half of it, (b)(3)(ii)).
+    pub design_speed: Option<String>,
+    pub alleviation_factor: Option<f64>,
+    pub max_landing_weight: Option<f64>,
+    pub max_takeoff_weight: Option<f64>,
+    pub max_zero_fuel_weight: Option<f64>,
+    /// m.
+    pub max_operating_altitude: Option<f64>,
+    /// Default: every output of the run model.
+    pub outputs: Option<Vec<String>>,
 }
 
 /// `[flutter]`: the airspeeds (TAS, in the scenario's units) and methods of `doublet flutter`.

@@ -9,6 +9,7 @@
 mod aero;
 pub mod file;
 mod flutter;
+mod frequency;
 mod plant;
 mod rfa;
 mod run;
@@ -226,6 +227,9 @@ impl Validator<'_> {
             }
             None => None,
         };
+        let flight = self.flight_condition(&input, plant.as_ref(), air_density)?;
+        let (frequency_response, turbulence) =
+            self.frequency_tables(&input, plant.as_ref(), flight)?;
         Ok(Case {
             name,
             file: self.file.to_path_buf(),
@@ -239,6 +243,9 @@ impl Validator<'_> {
             run,
             run_missing,
             flutter,
+            flight,
+            frequency_response,
+            turbulence,
         })
     }
 

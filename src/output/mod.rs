@@ -7,6 +7,7 @@ pub mod aero;
 pub mod export;
 pub mod fit;
 pub mod flutter;
+pub mod frequency;
 pub mod run;
 pub mod sweep;
 

@@ -10,6 +10,7 @@
 //! when the caller's `stop` flag is set (Ctrl-C in the binary).
 
 mod error;
+pub mod frequency;
 mod run;
 pub mod sweep;
 
@@ -23,6 +24,7 @@ pub use run::{
 use crate::aero::AeroModel;
 use crate::aero::gaf::{self, GafTable};
 use crate::flutter::{FlutterCase, FlutterSettings};
+use crate::frequency::settings::{ResponseSettings, TurbulenceSettings};
 use crate::progress::Progress;
 use crate::rfa::{self, Samples, settings::RfaSettings};
 use crate::sim::command::Command;
@@ -87,6 +89,12 @@ pub struct Case {
     /// Why `run` is `None` on a case with a plant: (key, message).
     pub run_missing: Option<(String, String)>,
     pub flutter: Option<FlutterSettings>,
+    /// The flight condition when `[flight]` gives an airspeed (with a plant).
+    pub flight: Option<Flight>,
+    /// What `doublet frf` computes.
+    pub frequency_response: Option<ResponseSettings>,
+    /// What `doublet psd` computes.
+    pub turbulence: Option<TurbulenceSettings>,
 }
 
 impl Case {
@@ -111,6 +119,9 @@ impl Case {
             run: None,
             run_missing: None,
             flutter: None,
+            flight: None,
+            frequency_response: None,
+            turbulence: None,
         }
     }
 

@@ -34,7 +34,7 @@ pub mod solve;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use crate::aero::gaf::GafTable;
+use crate::aero::gaf::{GafLayout, GafTable};
 use accuracy::{EntryError, ErrorSummary, entry_error, entry_scales, summarize};
 pub use error::RfaError;
 use problem::EntryProblem;
@@ -69,6 +69,19 @@ impl Samples {
             n_mode_rows: table.layout.n_mode_rows,
             q: samples.iter().map(|s| s.q.clone()).collect(),
             warnings: table.warnings.clone(),
+        }
+    }
+
+    /// No samples, the rows and columns of `layout`.
+    pub fn layout_only(layout: &GafLayout) -> Samples {
+        Samples {
+            k: Vec::new(),
+            rows: layout.row_names(),
+            columns: layout.column_names(),
+            gust: layout.columns.iter().map(|c| c.gust).collect(),
+            n_mode_rows: layout.n_mode_rows,
+            q: Vec::new(),
+            warnings: Vec::new(),
         }
     }
 
@@ -119,6 +132,45 @@ pub struct Fit {
 }
 
 impl Fit {
+    /// The lag-free form Q̃(p) = A0 + A1 p (A2 = 0) through one sample of Q at reduced
+    /// frequency `k`: A0 = Re Q(ik), A1 = Im Q(ik)/k (A1 = 0 at k = 0). At p = ik it is Q(ik)
+    /// itself, so a state space assembled on it ([`crate::statespace::assemble`]) and
+    /// evaluated at s = iω, ω = k U/b, solves the aeroelastic equations with the DPM's Q at
+    /// that one frequency, with no rational approximation: the direct route of
+    /// [`crate::frequency`]. `layout` gives the rows and columns (its samples are not used).
+    pub fn through_sample(layout: &Samples, k: f64, q: &[Vec<Complex64>]) -> Fit {
+        let coefficients = q
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|v| {
+                        let a1 = if k > 0.0 { v.im / k } else { 0.0 };
+                        vec![v.re, a1, 0.0]
+                    })
+                    .collect()
+            })
+            .collect();
+        Fit {
+            samples: Samples {
+                k: vec![k],
+                q: vec![q.to_vec()],
+                warnings: Vec::new(),
+                ..layout.clone()
+            },
+            settings: RfaSettings::default(),
+            lags: Vec::new(),
+            gust_lags: None,
+            coefficients,
+            errors: Vec::new(),
+            overall: ErrorSummary::default(),
+            motion_error: None,
+            gust_error: None,
+            optimizations: Vec::new(),
+            warnings: Vec::new(),
+            pressure: None,
+        }
+    }
+
     /// The lags of column `j`.
     pub fn lags_of(&self, j: usize) -> &[f64] {
         match &self.gust_lags {

@@ -968,3 +968,42 @@ fn cli_reports_a_missing_file() {
     assert!(stderr.contains("cannot read"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// Two lifting sheets in one place (two doublets per element: a singular AIC) are refused,
+/// naming the later surface; a wing touching its own image at y = 0, and a tail behind the
+/// wing, are not.
+#[test]
+fn overlapping_surfaces() {
+    let second = |root_le: &str, tip_le: &str, mirror: bool| {
+        VALID.edit_first(
+            "[[control_surface]]",
+            &format!(
+                "[[surface]]\nname = \"second\"\nroot_le = {root_le}\nroot_chord = 2.5\n\
+                 tip_le = {tip_le}\ntip_chord = 1.5\nnchord = 4\nnspan = 5\nmirror = {mirror}\n\
+                 [[control_surface]]"
+            ),
+        )
+    };
+    // The same planform again.
+    assert_invalid(
+        &second("[0.0, 0.0]", "[2.8, 4.0]", false),
+        "surface[1]",
+        &["`second` overlaps `wing`", "singular"],
+    );
+    // Explicitly where the mirror image already is.
+    assert_invalid(
+        &second("[0.0, 0.0]", "[2.8, -4.0]", false),
+        "surface[1]",
+        &["`second` overlaps the mirror image of `wing`", "at -y"],
+    );
+    // Half-way along the span: still the same place.
+    assert_invalid(
+        &second("[1.4, 2.0]", "[4.2, 6.0]", false),
+        "surface[1]",
+        &["overlaps"],
+    );
+    // A tail well behind the wing, mirrored: accepted.
+    let tail = second("[8.0, 0.0]", "[8.5, 1.5]", true);
+    let s = parse(&tail, Path::new(FILE)).expect("a wing and a separate tail");
+    assert_eq!(s.model.mesh.elements.len(), 80);
+}

@@ -106,6 +106,7 @@ fn modules_import_each_other_in_one_direction() {
         "statespace",
         "sim",
         "flutter",
+        "frequency",
         "numerics",
         "units",
     ] {

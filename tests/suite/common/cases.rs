@@ -30,12 +30,21 @@ impl Scenario {
     }
 
     /// The BACT-like section of `bact_section_gust` on the tests' coarse mesh (4 x 8 elements
-    /// per half wing), with `[aero] k = [0.0]`.
+    /// per half wing), with `[aero] k = [0.0]` and without the `doublet frf` / `doublet psd`
+    /// tables (which name the flap's command and need the airspeed).
     pub fn bact_section() -> Scenario {
         Scenario::bundled("bact_section_gust")
             .set("surface[0].nchord", 4)
             .set("surface[0].nspan", 8)
             .set("aero.k", vec![0.0])
+            .remove("frequency_response")
+            .remove("turbulence")
+    }
+
+    /// [`Scenario::bact_section`] with its flap over span fractions [0.5, 0.75] (element
+    /// boundaries of the coarse mesh's 8 spanwise elements).
+    pub fn bact_section_with_flap() -> Scenario {
+        Scenario::bact_section().set("control_surface[0].span", vec![0.5, 0.75])
     }
 
     /// The rigid rectangular wing of aspect ratio 2 of `rfa_ar2_rigid_wing`.

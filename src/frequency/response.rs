@@ -1,0 +1,267 @@
+//! Frequency responses H(iω) of the aeroelastic plant by two routes:
+//!
+//! - **state space**: H = C (iωI - A)⁻¹ B + D of the model `doublet run` integrates (Roger's
+//!   fit, [`crate::statespace::assemble`]), the gust column formed from its inputs
+//!   w, w', w'' as B_w + iω B_w' + (iω)² B_w'' (and likewise D);
+//! - **direct**: at each ω the DPM's own Q(ik), k = ω b/U, through the lag-free form
+//!   A0 + A1 p that equals it there ([`Fit::through_sample`]); its state space at s = iω is the
+//!   aeroelastic system [-ω² M + iω C + K - q∞ b³ Tᵀ Q(ik) T] q = q∞ b³ Tᵀ Q_in(ik) ξ_in with
+//!   the outputs defined exactly as in the run model.
+//!
+//! Conventions: time dependence e^{iωt}; the gust input is the vertical gust velocity w
+//! (m/s in SI, up positive) of a frozen field at the reference point x = 0, which it reaches
+//! at t = 0 (the GAF gust column's reference, [`crate::aero::gaf`]); a command input is the
+//! commanded deflection (rad) of an actuated surface, through its actuator. H is output per
+//! unit input.
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::aero::gaf::GafSample;
+use crate::rfa::{Fit, Samples};
+use crate::statespace::{self, AssemblyError, Flight, GUST_INPUTS, Plant, StateSpace};
+use crate::units::UnitSystem;
+
+/// What drives a frequency response.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Excitation {
+    /// The vertical gust velocity w (the model's inputs w, w', w'' together).
+    Gust,
+    /// The model input of this index (a command).
+    Input(usize),
+}
+
+/// Name of the gust excitation in `[frequency_response] inputs`.
+pub const GUST_EXCITATION: &str = "gust";
+
+impl Excitation {
+    /// The excitation named `name` ("gust" or a model input's name such as `command.flap`).
+    pub fn named(model: &StateSpace, name: &str) -> Option<Excitation> {
+        if name == GUST_EXCITATION {
+            return has_gust_inputs(model).then_some(Excitation::Gust);
+        }
+        let i = model.inputs.iter().position(|s| s.name == name)?;
+        (i >= GUST_INPUTS.len() || !has_gust_inputs(model)).then_some(Excitation::Input(i))
+    }
+}
+
+fn has_gust_inputs(model: &StateSpace) -> bool {
+    model.inputs.len() >= GUST_INPUTS.len()
+        && model
+            .inputs
+            .iter()
+            .zip(GUST_INPUTS)
+            .all(|(s, n)| s.name == n)
+}
+
+/// (iωI - A) is singular: the model has a pole on the imaginary axis at this ω.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("the model has a pole at s = {omega}i rad/s: its frequency response is not finite there")]
+pub struct PoleOnAxis {
+    pub omega: f64,
+}
+
+/// H(iω) of every output for each excitation, `[excitation][output]`.
+pub fn state_space_response(
+    model: &StateSpace,
+    omega: f64,
+    excitations: &[Excitation],
+) -> Result<Vec<Vec<Complex64>>, PoleOnAxis> {
+    let s = Complex64::new(0.0, omega);
+    let nx = model.a.nrows();
+    let to_complex = |m: &DMatrix<f64>| m.map(|v| Complex64::new(v, 0.0));
+    let resolvent = DMatrix::<Complex64>::identity(nx, nx) * s - to_complex(&model.a);
+    let lu = resolvent.lu();
+    let column = |m: &DMatrix<f64>, e: &Excitation| -> DMatrix<Complex64> {
+        match e {
+            // w, w' = iω w, w'' = (iω)² w for a unit w.
+            Excitation::Gust => {
+                to_complex(&m.columns(0, 1).into_owned())
+                    + to_complex(&m.columns(1, 1).into_owned()) * s
+                    + to_complex(&m.columns(2, 1).into_owned()) * (s * s)
+            }
+            Excitation::Input(i) => to_complex(&m.columns(*i, 1).into_owned()),
+        }
+    };
+    let c = to_complex(&model.c);
+    excitations
+        .iter()
+        .map(|e| {
+            let x = lu.solve(&column(&model.b, e)).ok_or(PoleOnAxis { omega })?;
+            let y = &c * x + column(&model.d, e);
+            if y.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
+                return Err(PoleOnAxis { omega });
+            }
+            Ok(y.iter().copied().collect())
+        })
+        .collect()
+}
+
+/// The plant and flight condition of the direct route, with the GAF layout.
+#[derive(Debug, Clone)]
+pub struct DirectModel<'a> {
+    pub plant: &'a Plant,
+    pub semichord: f64,
+    pub flight: Flight,
+    pub units: UnitSystem,
+    /// The GAF rows and columns (no samples needed).
+    layout: Samples,
+}
+
+impl<'a> DirectModel<'a> {
+    /// `layout`: the rows and columns of the GAF samples that will be given.
+    pub fn new(
+        plant: &'a Plant,
+        semichord: f64,
+        flight: Flight,
+        units: UnitSystem,
+        layout: &Samples,
+    ) -> DirectModel<'a> {
+        let layout = Samples {
+            k: Vec::new(),
+            q: Vec::new(),
+            warnings: Vec::new(),
+            ..layout.clone()
+        };
+        DirectModel {
+            plant,
+            semichord,
+            flight,
+            units,
+            layout,
+        }
+    }
+
+    /// The reduced frequency of ω: k = ω b/U.
+    pub fn reduced_frequency(&self, omega: f64) -> f64 {
+        omega * self.semichord / self.flight.airspeed
+    }
+
+    /// The lag-free state space equal to the aeroelastic system with Q(ik) at k, `q` the DPM
+    /// sample `[row][column]` there; its response at ω = kU/b is the direct answer.
+    pub fn at(&self, k: f64, q: &[Vec<Complex64>]) -> Result<StateSpace, AssemblyError> {
+        let fit = Fit::through_sample(&self.layout, k, q);
+        statespace::assemble(
+            &self.plant.structure,
+            &self.plant.actuators,
+            &fit,
+            self.semichord,
+            &self.plant.scales,
+            &self.flight,
+            self.units,
+        )
+    }
+
+    /// The outputs of the model (names and units), from a zero sample: no DPM solve.
+    pub fn outputs(&self) -> Result<StateSpace, AssemblyError> {
+        let zero =
+            vec![vec![Complex64::new(0.0, 0.0); self.layout.columns.len()]; self.layout.rows.len()];
+        self.at(0.0, &zero)
+    }
+
+    /// The direct H(iω) of every output for each excitation, from the DPM sample at
+    /// k = ω b/U (`sample.k` must be that k).
+    pub fn response(
+        &self,
+        sample: &GafSample,
+        excitations: &[Excitation],
+    ) -> Result<Vec<Vec<Complex64>>, DirectError> {
+        let omega = sample.k * self.flight.airspeed / self.semichord;
+        let model = self
+            .at(sample.k, &sample.q)
+            .map_err(DirectError::Assembly)?;
+        state_space_response(&model, omega, excitations).map_err(DirectError::Pole)
+    }
+}
+
+/// Why a direct response has no value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DirectError {
+    #[error(transparent)]
+    Assembly(AssemblyError),
+    #[error(transparent)]
+    Pole(PoleOnAxis),
+}
+
+/// The largest difference of two responses over frequency relative to the largest magnitude
+/// of the first: max_n |a_n - b_n| / max_n |a_n| (pointwise relative differences mean little
+/// near a zero of the response). `None` when `a` is zero and `b` is not.
+pub fn max_rel_difference(a: &[Complex64], b: &[Complex64]) -> Option<f64> {
+    let peak = a.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let worst = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max);
+    if peak > 0.0 {
+        Some(worst / peak)
+    } else if worst == 0.0 {
+        Some(0.0)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::statespace::Signal;
+
+    fn signal(name: &str) -> Signal {
+        Signal {
+            name: name.into(),
+            unit: "1".into(),
+        }
+    }
+
+    /// x' = -x + w + 2 w' + 3 w'' + 4 c, y = x + 5 w'': H_gust = (1 + 2s + 3s²)/(s + 1) + 5s².
+    fn first_order() -> StateSpace {
+        StateSpace {
+            a: DMatrix::from_element(1, 1, -1.0),
+            b: DMatrix::from_row_slice(1, 4, &[1.0, 2.0, 3.0, 4.0]),
+            c: DMatrix::from_element(1, 1, 1.0),
+            d: DMatrix::from_row_slice(1, 4, &[0.0, 0.0, 5.0, 0.0]),
+            states: vec![signal("x")],
+            inputs: ["gust.w", "gust.w_dot", "gust.w_ddot", "command.flap"]
+                .map(signal)
+                .to_vec(),
+            outputs: vec![signal("y")],
+        }
+    }
+
+    #[test]
+    fn the_gust_column_combines_w_and_its_derivatives() {
+        let model = first_order();
+        let flap = Excitation::named(&model, "command.flap").unwrap();
+        assert_eq!(flap, Excitation::Input(3));
+        assert_eq!(Excitation::named(&model, "gust.w"), None);
+        assert_eq!(Excitation::named(&model, "command.aileron"), None);
+        for omega in [0.0, 0.5, 7.0] {
+            let s = Complex64::new(0.0, omega);
+            let h = state_space_response(&model, omega, &[Excitation::Gust, flap.clone()]).unwrap();
+            let gust = (1.0 + 2.0 * s + 3.0 * s * s) / (s + 1.0) + 5.0 * s * s;
+            assert!((h[0][0] - gust).norm() < 1e-14 * gust.norm().max(1.0));
+            assert!((h[1][0] - 4.0 / (s + 1.0)).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn a_pole_on_the_axis_is_an_error() {
+        let mut model = first_order();
+        model.a[(0, 0)] = 0.0;
+        assert_eq!(
+            state_space_response(&model, 0.0, &[Excitation::Gust]).unwrap_err(),
+            PoleOnAxis { omega: 0.0 }
+        );
+    }
+
+    #[test]
+    fn relative_difference_is_against_the_peak() {
+        let one = Complex64::new(1.0, 0.0);
+        let a = [one * 2.0, one * 0.0];
+        let b = [one * 2.0, one * 0.1];
+        assert_eq!(max_rel_difference(&a, &b), Some(0.05));
+        assert_eq!(max_rel_difference(&[one * 0.0], &[one * 0.0]), Some(0.0));
+        assert_eq!(max_rel_difference(&[one * 0.0], &[one]), None);
+    }
+}
