@@ -47,6 +47,9 @@ impl Interval {
     }
 }
 
+/// The integrand: its values (one vector per abscissa) at a batch of abscissae.
+pub type Integrand<'a, E> = dyn FnMut(&[f64]) -> Result<Vec<Vec<f64>>, E> + 'a;
+
 fn five_points(a: f64, b: f64) -> [f64; 5] {
     let h = b - a;
     [a, a + 0.25 * h, a + 0.5 * h, a + 0.75 * h, b]
@@ -63,7 +66,7 @@ pub fn integrate<E>(
     n: usize,
     tolerance: Tolerance,
     floor: &[f64],
-    evaluate: &mut dyn FnMut(&[f64]) -> Result<Vec<Vec<f64>>, E>,
+    evaluate: &mut Integrand<'_, E>,
 ) -> Result<Integral, E> {
     let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
     let mut run = |xs: Vec<f64>, samples: &mut Vec<(f64, Vec<f64>)>| -> Result<Vec<Vec<f64>>, E> {
@@ -206,8 +209,8 @@ mod tests {
             let r = integral(&[0.0, 0.5, 2.0], f, 2, tol);
             assert!(r.converged);
             let exact = [2.0 * (1.0 / eps).atan(), 2f64.exp() - 1.0];
-            for c in 0..2 {
-                let rel = (r.values[c] - exact[c]).abs() / exact[c];
+            for (c, exact) in exact.iter().enumerate() {
+                let rel = (r.values[c] - exact).abs() / exact;
                 assert!(
                     rel < tol,
                     "tol {tol}, component {c}: relative error {rel:e}"

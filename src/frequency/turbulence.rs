@@ -90,7 +90,8 @@ impl SpectralMoments {
         }
     }
 
-    pub fn add(self, other: SpectralMoments) -> SpectralMoments {
+    /// The moments of two ranges together.
+    pub fn plus(self, other: SpectralMoments) -> SpectralMoments {
         SpectralMoments {
             m0: self.m0 + other.m0,
             m2: self.m2 + other.m2,

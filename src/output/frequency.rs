@@ -319,7 +319,7 @@ pub fn write_psd(
             ),
         ] {
             let norm = a_bar * a_bar;
-            if !(norm > 0.0) {
+            if !norm.is_finite() || norm <= 0.0 {
                 continue;
             }
             series.push(Series {

@@ -9,7 +9,7 @@ use num_complex::Complex64;
 use rayon::prelude::*;
 
 use crate::aero::gaf::{self, GafLayout, GafSample, GafTable};
-use crate::frequency::quadrature::{Integral, Tolerance, integrate};
+use crate::frequency::quadrature::{Integral, Integrand, Tolerance, integrate};
 use crate::frequency::response::{
     DirectModel, Excitation, max_rel_difference, state_space_response,
 };
@@ -532,7 +532,7 @@ fn three_ranges(
     settings: &TurbulenceSettings,
     n: usize,
     max_evaluations: usize,
-    evaluate: &mut dyn FnMut(&[f64]) -> Result<Vec<Vec<f64>>, PipelineError>,
+    evaluate: &mut Integrand<'_, PipelineError>,
 ) -> Result<ThreeRanges, PipelineError> {
     let omega_max = 2.0 * PI * settings.f_max_hz;
     let tolerance = Tolerance {
@@ -571,8 +571,8 @@ impl ThreeRanges {
     fn statistics(&self, output: usize) -> RouteStatistics {
         let m = |p: usize| moments(&self.pieces[p].values)[output];
         let half = m(0);
-        let full = half.add(m(1));
-        RouteStatistics::new(half, full, full.add(m(2)))
+        let full = half.plus(m(1));
+        RouteStatistics::new(half, full, full.plus(m(2)))
     }
 
     fn report(&self) -> QuadratureReport {
