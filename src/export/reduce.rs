@@ -257,19 +257,10 @@ pub fn gramians(ss: &StateSpace) -> Result<Gramians, ReduceError> {
     })
 }
 
-/// G(iω) = C (iω I - A)⁻¹ B + D.
+/// G(iω) = C (iω I - A)⁻¹ B + D ([`StateSpace::frequency_response`]).
 pub fn frequency_response(ss: &StateSpace, omega: f64) -> Result<CMat, ReduceError> {
-    let n = ss.a.nrows();
-    let d = complex(&ss.d);
-    if n == 0 {
-        return Ok(d);
-    }
-    let m = CMat::identity(n, n) * Complex64::new(0.0, omega) - complex(&ss.a);
-    let x = m
-        .lu()
-        .solve(&complex(&ss.b))
-        .ok_or(ReduceError::PoleOnTheAxis { omega })?;
-    Ok(complex(&ss.c) * x + d)
+    ss.frequency_response(omega)
+        .map_err(|p| ReduceError::PoleOnTheAxis { omega: p.omega })
 }
 
 /// Largest singular value of a complex matrix.

@@ -14,18 +14,19 @@
 //! commanded deflection (rad) of an actuated surface, through its actuator. H is output per
 //! unit input.
 
-use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use crate::aero::gaf::GafSample;
 use crate::rfa::{Fit, Samples};
+pub use crate::statespace::PoleOnAxis;
 use crate::statespace::{self, AssemblyError, Flight, GUST_INPUTS, Plant, StateSpace};
 use crate::units::UnitSystem;
 
 /// What drives a frequency response.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Excitation {
-    /// The vertical gust velocity w (the model's inputs w, w', w'' together).
+    /// The vertical gust velocity w (the model's inputs w, w', w'' together: its first three,
+    /// as [`Excitation::named`] checks).
     Gust,
     /// The model input of this index (a command).
     Input(usize),
@@ -54,45 +55,28 @@ fn has_gust_inputs(model: &StateSpace) -> bool {
             .all(|(s, n)| s.name == n)
 }
 
-/// (iωI - A) is singular: the model has a pole on the imaginary axis at this ω.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("the model has a pole at s = {omega}i rad/s: its frequency response is not finite there")]
-pub struct PoleOnAxis {
-    pub omega: f64,
-}
-
 /// H(iω) of every output for each excitation, `[excitation][output]`.
 pub fn state_space_response(
     model: &StateSpace,
     omega: f64,
     excitations: &[Excitation],
 ) -> Result<Vec<Vec<Complex64>>, PoleOnAxis> {
+    let g = model.frequency_response(omega)?;
     let s = Complex64::new(0.0, omega);
-    let nx = model.a.nrows();
-    let to_complex = |m: &DMatrix<f64>| m.map(|v| Complex64::new(v, 0.0));
-    let resolvent = DMatrix::<Complex64>::identity(nx, nx) * s - to_complex(&model.a);
-    let lu = resolvent.lu();
-    let column = |m: &DMatrix<f64>, e: &Excitation| -> DMatrix<Complex64> {
-        match e {
-            // w, w' = iω w, w'' = (iω)² w for a unit w.
-            Excitation::Gust => {
-                to_complex(&m.columns(0, 1).into_owned())
-                    + to_complex(&m.columns(1, 1).into_owned()) * s
-                    + to_complex(&m.columns(2, 1).into_owned()) * (s * s)
-            }
-            Excitation::Input(i) => to_complex(&m.columns(*i, 1).into_owned()),
-        }
-    };
-    let c = to_complex(&model.c);
     excitations
         .iter()
         .map(|e| {
-            let x = lu.solve(&column(&model.b, e)).ok_or(PoleOnAxis { omega })?;
-            let y = &c * x + column(&model.d, e);
-            if y.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
+            let h: Vec<Complex64> = match e {
+                // w, w' = iω w, w'' = (iω)² w for a unit w.
+                Excitation::Gust => (0..g.nrows())
+                    .map(|o| g[(o, 0)] + s * g[(o, 1)] + s * s * g[(o, 2)])
+                    .collect(),
+                Excitation::Input(i) => g.column(*i).iter().copied().collect(),
+            };
+            if h.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
                 return Err(PoleOnAxis { omega });
             }
-            Ok(y.iter().copied().collect())
+            Ok(h)
         })
         .collect()
 }
@@ -206,6 +190,7 @@ pub fn max_rel_difference(a: &[Complex64], b: &[Complex64]) -> Option<f64> {
 mod tests {
     use super::*;
     use crate::statespace::Signal;
+    use nalgebra::DMatrix;
 
     fn signal(name: &str) -> Signal {
         Signal {

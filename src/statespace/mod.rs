@@ -41,6 +41,7 @@
 pub mod feedback;
 
 use nalgebra::DMatrix;
+use num_complex::Complex64;
 
 use crate::rfa::Fit;
 use crate::structure::StructuralModel;
@@ -605,7 +606,32 @@ pub fn max_real_part(a: &DMatrix<f64>) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// iωI - A is singular: the model has a pole on the imaginary axis at this ω.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("iω I - A is singular at ω = {omega} rad/s (a pole on the axis)")]
+pub struct PoleOnAxis {
+    /// rad/s.
+    pub omega: f64,
+}
+
 impl StateSpace {
+    /// G(iω) = C (iω I - A)⁻¹ B + D, outputs x inputs.
+    pub fn frequency_response(&self, omega: f64) -> Result<DMatrix<Complex64>, PoleOnAxis> {
+        let complex = |m: &DMatrix<f64>| m.map(|v| Complex64::new(v, 0.0));
+        let n = self.a.nrows();
+        let d = complex(&self.d);
+        if n == 0 {
+            return Ok(d);
+        }
+        let m =
+            DMatrix::<Complex64>::identity(n, n) * Complex64::new(0.0, omega) - complex(&self.a);
+        let x = m
+            .lu()
+            .solve(&complex(&self.b))
+            .ok_or(PoleOnAxis { omega })?;
+        Ok(complex(&self.c) * x + d)
+    }
+
     /// Largest real part of the eigenvalues of A (1/s): > 0 means the model is unstable
     /// (flutter or divergence at this flight condition).
     pub fn max_real_eigenvalue(&self) -> f64 {

@@ -132,44 +132,27 @@ fn wagner_and_kussner_references() {
 /// reaching the leading edge x = 0 at s = 0.
 fn wing(ar: usize) -> String {
     let nchord = 4;
-    let nspan = nchord * ar / 2;
-    let n = nchord * nspan;
+    let n = nchord * nchord * ar / 2;
     let zeros = vec!["0.0"; n].join(", ");
     let slopes = vec!["-1.0"; n].join(", ");
-    format!(
-        r#"
-[reference]
-semichord = 1.0
-[flow]
-mach = 0.0
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 2.0
-tip_le = [0.0, {ar}]
-tip_chord = 2.0
-nchord = {nchord}
-nspan = {nspan}
-mirror = true
-[aero]
-k = [0.0]
-[[aero.mode]]
-name = "alpha"
-kind = "tabulated"
-h_upwash = [{zeros}]
-slope_upwash = [{slopes}]
-h_doublet = [{zeros}]
-[[aero.mode]]
-name = "gust"
-kind = "gust"
-x_gust = 0.0
-[rfa]
-k = [0.0, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.3, 1.5]
-n_lags = 4
-gust_n_lags = 6
-optimize_lags = true
-"#
-    )
+    Scenario::long_rectangular_wing(ar, nchord)
+        .push(
+            "aero.mode",
+            &format!(
+                "name = \"alpha\"\nkind = \"tabulated\"\nh_upwash = [{zeros}]\n\
+                 slope_upwash = [{slopes}]\nh_doublet = [{zeros}]"
+            ),
+        )
+        .push(
+            "aero.mode",
+            "name = \"gust\"\nkind = \"gust\"\nx_gust = 0.0",
+        )
+        .add_table(
+            "rfa",
+            "k = [0.0, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.3, 1.5]\n\
+             n_lags = 4\ngust_n_lags = 6\noptimize_lags = true",
+        )
+        .text()
 }
 
 /// The indicial lifts, normalised by their steady values, of a wing of aspect ratio `ar`:

@@ -194,30 +194,12 @@ fn strip_lift_in_turbulence_tends_to_the_sears_value() {
 /// A rigid rectangular wing of aspect ratio `ar`, `nchord` square elements along the chord
 /// (see the test above), with the gust only.
 fn rigid_wing(ar: usize, nchord: usize) -> String {
-    let nspan = nchord * ar / 2;
-    format!(
-        r#"
-[reference]
-semichord = 1.0
-[flow]
-mach = 0.0
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 2.0
-tip_le = [0.0, {ar}]
-tip_chord = 2.0
-nchord = {nchord}
-nspan = {nspan}
-mirror = true
-[aero]
-k = [0.0]
-[[aero.mode]]
-name = "gust"
-kind = "gust"
-x_gust = 0.0
-"#
-    )
+    Scenario::long_rectangular_wing(ar, nchord)
+        .push(
+            "aero.mode",
+            "name = \"gust\"\nkind = \"gust\"\nx_gust = 0.0",
+        )
+        .text()
 }
 
 /// A long `doublet run` in von Kármán turbulence (the run's third-order rational filter, σ_w

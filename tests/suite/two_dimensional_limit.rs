@@ -37,33 +37,14 @@ fn theodorsen_function_matches_its_table() {
 /// strip only while the strip is narrow compared with the chordwise spacing (Eq. 26's
 /// discrete sum of the neighbouring strips assumes it).
 fn midspan_cl(ar: usize, nchord: usize, k: f64) -> (Complex64, Complex64) {
-    let nspan = nchord * ar / 2;
-    let text = format!(
-        r#"
-[reference]
-semichord = 1.0
-[flow]
-mach = 0.0
-[[surface]]
-name = "wing"
-root_le = [0.0, 0.0]
-root_chord = 2.0
-tip_le = [0.0, {ar}]
-tip_chord = 2.0
-nchord = {nchord}
-nspan = {nspan}
-mirror = true
-[aero]
-k = [{k}]
-[[aero.mode]]
-name = "heave"
-kind = "heave"
-[[aero.mode]]
-name = "pitch"
-kind = "pitch"
-axis_x = 0.5
-"#
-    );
+    let text = Scenario::long_rectangular_wing(ar, nchord)
+        .set("aero.k", vec![k])
+        .push("aero.mode", "name = \"heave\"\nkind = \"heave\"")
+        .push(
+            "aero.mode",
+            "name = \"pitch\"\nkind = \"pitch\"\naxis_x = 0.5",
+        )
+        .text();
     let s = parse(&text, Path::new("high_ar.toml")).unwrap();
     let r = s.model.solve(k);
     (r.loads[0].strips[0].cl, r.loads[1].strips[0].cl)

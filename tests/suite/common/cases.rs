@@ -47,6 +47,22 @@ impl Scenario {
         Scenario::bact_section().set("control_surface[0].span", vec![0.5, 0.75])
     }
 
+    /// A rigid rectangular wing of aspect ratio `ar` for the 2-D limits: chord 2b (b = 1),
+    /// mirrored, M = 0, `nchord` chordwise and square elements (`nchord` ar / 2 spanwise per
+    /// half), `[aero] k = [0.0]` and no modes (add them with `push("aero.mode", ..)`).
+    pub fn long_rectangular_wing(ar: usize, nchord: usize) -> Scenario {
+        let nspan = nchord * ar / 2;
+        let text = format!(
+            "[reference]\nsemichord = 1.0\n[flow]\nmach = 0.0\n[[surface]]\nname = \"wing\"\n\
+             root_le = [0.0, 0.0]\nroot_chord = 2.0\ntip_le = [0.0, {ar}]\ntip_chord = 2.0\n\
+             nchord = {nchord}\nnspan = {nspan}\nmirror = true\n[aero]\nk = [0.0]\n"
+        );
+        Scenario {
+            name: format!("wing_ar{ar}"),
+            table: parse_table(&text, "long_rectangular_wing"),
+        }
+    }
+
     /// The rigid rectangular wing of aspect ratio 2 of `rfa_ar2_rigid_wing`.
     pub fn ar2_wing() -> Scenario {
         Scenario::bundled("rfa_ar2_rigid_wing")
