@@ -26,6 +26,7 @@
 pub mod accuracy;
 pub mod error;
 pub mod lags;
+pub mod minimum_state;
 pub mod pressure;
 pub mod problem;
 pub mod settings;

@@ -62,6 +62,50 @@ pub type ClarabelData = (
     Vec<SupportedConeT<f64>>,
 );
 
+/// min |M x - d|² subject to M_e x = d_e in the form of the module documentation:
+/// z = [x, r], residual rows M x - d - r = 0 and exact rows M_e x = d_e in one zero cone,
+/// P = I on r.
+pub fn least_squares_data(
+    nx: usize,
+    rows: &[Vec<f64>],
+    rhs: &[f64],
+    exact_rows: &[Vec<f64>],
+    exact_rhs: &[f64],
+) -> ClarabelData {
+    let nr = rows.len();
+    let ne = exact_rows.len();
+    let (n, m) = (nx + nr, nr + ne);
+    // P: zero on x̃, identity on r (upper triangle is all Clarabel reads).
+    let p = CscMatrix::new(
+        n,
+        n,
+        (0..=n).map(|c| c.saturating_sub(nx)).collect(),
+        (nx..n).collect(),
+        vec![1.0; nr],
+    );
+    // A, column by column: the design columns (residual rows, then exact rows), then -I.
+    let mut colptr = vec![0];
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    for c in 0..nx {
+        for (i, row) in rows.iter().chain(exact_rows).enumerate() {
+            if row[c] != 0.0 {
+                rowval.push(i);
+                nzval.push(row[c]);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    for l in 0..nr {
+        rowval.push(l);
+        nzval.push(-1.0);
+        colptr.push(rowval.len());
+    }
+    let a = CscMatrix::new(m, n, colptr, rowval, nzval);
+    let b: Vec<f64> = rhs.iter().chain(exact_rhs).copied().collect();
+    (p, vec![0.0; n], a, b, vec![ZeroConeT(m)])
+}
+
 /// One entry's problem data, ready for Clarabel.
 #[derive(Debug, Clone)]
 pub struct EntryProblem {
@@ -152,39 +196,13 @@ impl EntryProblem {
 
     /// (P, q, A, b, cones) of the Clarabel problem described in the module documentation.
     pub fn clarabel_data(&self) -> ClarabelData {
-        let nx = self.n_unknowns();
-        let nr = self.rows.len();
-        let ne = self.exact_rows.len();
-        let (n, m) = (nx + nr, nr + ne);
-        // P: zero on x̃, identity on r (upper triangle is all Clarabel reads).
-        let p = CscMatrix::new(
-            n,
-            n,
-            (0..=n).map(|c| c.saturating_sub(nx)).collect(),
-            (nx..n).collect(),
-            vec![1.0; nr],
-        );
-        // A, column by column: the design columns (residual rows, then exact rows), then -I.
-        let mut colptr = vec![0];
-        let mut rowval = Vec::new();
-        let mut nzval = Vec::new();
-        for c in 0..nx {
-            for (i, row) in self.rows.iter().chain(&self.exact_rows).enumerate() {
-                if row[c] != 0.0 {
-                    rowval.push(i);
-                    nzval.push(row[c]);
-                }
-            }
-            colptr.push(rowval.len());
-        }
-        for l in 0..nr {
-            rowval.push(l);
-            nzval.push(-1.0);
-            colptr.push(rowval.len());
-        }
-        let a = CscMatrix::new(m, n, colptr, rowval, nzval);
-        let b: Vec<f64> = self.rhs.iter().chain(&self.exact_rhs).copied().collect();
-        (p, vec![0.0; n], a, b, vec![ZeroConeT(m)])
+        least_squares_data(
+            self.n_unknowns(),
+            &self.rows,
+            &self.rhs,
+            &self.exact_rows,
+            &self.exact_rhs,
+        )
     }
 
     /// The entry's coefficients of all 3 + nL terms from the solver's x̃ (A2 = 0 exactly when

@@ -2,7 +2,7 @@
 
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 
-use super::problem::EntryProblem;
+use super::problem::{EntryProblem, least_squares_data};
 
 /// Solver options: quiet, and tighter than the defaults (1e-8) since the problem has only
 /// equality (zero-cone) rows and converges in a few iterations; the residual variables keep it
@@ -51,4 +51,56 @@ pub fn solve(problem: &EntryProblem) -> Result<Vec<f64>, SolveFailure> {
         return Err(SolveFailure::Status(SolverStatus::NumericalError));
     }
     Ok(problem.coefficients(x))
+}
+
+/// min |M x - d|² subject to M_e x = d_e (`rows` M, `exact_rows` M_e), by Clarabel in the
+/// form of [`super::problem`]: the columns scaled to unit norm and the data to unit size first,
+/// so that the solver's tolerances mean the same for every problem. Used by the iterations of
+/// [`super::minimum_state`].
+pub fn least_squares(
+    mut rows: Vec<Vec<f64>>,
+    rhs: &[f64],
+    mut exact_rows: Vec<Vec<f64>>,
+    exact_rhs: &[f64],
+) -> Result<Vec<f64>, SolveFailure> {
+    let nx = rows.first().or(exact_rows.first()).map_or(0, Vec::len);
+    let column_scale: Vec<f64> = (0..nx)
+        .map(|c| {
+            let norm = rows.iter().map(|r| r[c] * r[c]).sum::<f64>().sqrt();
+            if norm > 0.0 { 1.0 / norm } else { 1.0 }
+        })
+        .collect();
+    for r in rows.iter_mut().chain(exact_rows.iter_mut()) {
+        for (v, s) in r.iter_mut().zip(&column_scale) {
+            *v *= s;
+        }
+    }
+    let size = rhs
+        .iter()
+        .chain(exact_rhs)
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    let size = if size > 0.0 { size } else { 1.0 };
+    let rhs: Vec<f64> = rhs.iter().map(|v| v / size).collect();
+    let exact_rhs: Vec<f64> = exact_rhs.iter().map(|v| v / size).collect();
+    let (p, q, a, b, cones) = least_squares_data(nx, &rows, &rhs, &exact_rows, &exact_rhs);
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, solver_settings())
+        .map_err(|e| SolveFailure::Setup(e.to_string()))?;
+    solver.solve();
+    let solution = &solver.solution;
+    // AlmostSolved (the reduced tolerances, 1e-5 relative) is close enough for one step of
+    // an iteration that the next step corrects; the entry fits keep to Solved.
+    if !matches!(
+        solution.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
+        return Err(SolveFailure::Status(solution.status));
+    }
+    let x = &solution.x[..nx];
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err(SolveFailure::Status(SolverStatus::NumericalError));
+    }
+    Ok(x.iter()
+        .zip(&column_scale)
+        .map(|(x, s)| x * s * size)
+        .collect())
 }

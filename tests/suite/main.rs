@@ -23,6 +23,7 @@ mod mcap_log;
 mod mcap_node;
 mod mcap_python;
 mod mesh_warnings;
+mod minimum_state;
 mod panelaero_comparison;
 mod paper_numbers;
 mod path_safety;

@@ -1,0 +1,652 @@
+//! Karpel's minimum-state (MS) approximation (Karpel, J. Aircraft 19(3), 1982, Eq. 9; Tiffany
+//! & Adams, NASA TP-2776, 1988):
+//!
+//! ```text
+//! Q(p) = A0 + A1 p + A2 p² + D (p I - R)⁻¹ E p,   R = -diag(β_1 .. β_m),   p = ik,
+//! ```
+//!
+//! m aerodynamic states shared by every column, where Roger's form ([`super::problem`]) has
+//! one per column and lag. Entry (r, c) is A0_rc + A1_rc p + A2_rc p² + Σ_j D_rj g_j(k) E_jc
+//! with g_j = ik/(ik + β_j): bilinear in D and E, so the fit alternates two linear
+//! least-squares steps (Tiffany & Adams § 3), each one Clarabel problem per column or row with
+//! the equality constraints (Q(0) exact, `exact_at_k`) in it, so they hold at every iteration:
+//!
+//! - **E step** (D fixed): per column c, unknowns A_rc (every fitted row) and E_:c;
+//! - **D step** (E fixed): per row r, unknowns A_rc (every column) and D_r:.
+//!
+//! Each step minimises the same weighted objective Σ w_rc² |Q̃_rc - Q_rc|² over its unknowns
+//! with the others fixed, so the objective never increases. It starts from Roger's fit with
+//! the same m lags: each lag's coefficient matrix, of rank one in the MS form, is replaced by
+//! its best rank-one approximation (SVD). D E is unchanged by D S, S⁻¹ E (S diagonal), so each
+//! row of E is scaled to unit largest magnitude after every step. The fitted rows are the mode
+//! rows (the aeroelastic loop); the output rows then get their A and D by one D step with the
+//! final E and lags (they do not feed the states). The lags are optimised, when asked, by the
+//! Nelder-Mead search of [`super::lags`] over ln β, each evaluation an alternating fit warm
+//! started from the best so far.
+
+use std::cell::RefCell;
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use rayon::prelude::*;
+
+use super::accuracy::{EntryError, ErrorSummary, entry_error, entry_scales, summarize};
+use super::lags::{SEARCH_BOUNDS, optimize};
+use super::problem::EntryProblem;
+use super::settings::{RfaSettings, SettingsError, Weighting};
+use super::solve::{SolveFailure, least_squares};
+use super::{RfaError, Samples};
+
+/// Stop when an iteration lowers the objective by less than this fraction of it.
+pub const RELATIVE_TOLERANCE: f64 = 1e-8;
+/// Iterations of the alternating fit at the final lags.
+pub const MAX_ITERATIONS: usize = 2000;
+/// Iterations per evaluation of the lag search (warm started).
+pub const SEARCH_ITERATIONS: usize = 40;
+/// Objective evaluations of the lag search.
+pub const SEARCH_EVALUATIONS: usize = 300;
+
+/// A fitted minimum-state approximation.
+#[derive(Debug, Clone)]
+pub struct MinimumState {
+    /// β_j, R = -diag(β), ascending.
+    pub lags: Vec<f64>,
+    /// rows x m.
+    pub d: DMatrix<f64>,
+    /// m x columns.
+    pub e: DMatrix<f64>,
+    /// `[row][column]`: A0, A1, A2.
+    pub terms: Vec<Vec<[f64; 3]>>,
+    /// Alternating iterations at the final lags, and whether the objective settled.
+    pub iterations: usize,
+    pub converged: bool,
+    /// The weighted objective over the fitted (mode) rows.
+    pub objective: f64,
+    /// Evaluations of the lag search (0 without it).
+    pub lag_evaluations: usize,
+    pub errors: Vec<EntryError>,
+    pub overall: ErrorSummary,
+}
+
+impl MinimumState {
+    /// m, the number of aerodynamic states.
+    pub fn n_states(&self) -> usize {
+        self.lags.len()
+    }
+
+    /// Q̃(ik), `[row][column]`.
+    pub fn evaluate(&self, k: f64) -> Vec<Vec<Complex64>> {
+        let g = lag_terms(k, &self.lags);
+        let p = Complex64::new(0.0, k);
+        (0..self.d.nrows())
+            .map(|r| {
+                (0..self.e.ncols())
+                    .map(|c| {
+                        let [a0, a1, a2] = self.terms[r][c];
+                        let lag: Complex64 = (0..self.lags.len())
+                            .map(|j| g[j] * (self.d[(r, j)] * self.e[(j, c)]))
+                            .sum();
+                        a0 + p * a1 + p * p * a2 + lag
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// g_j(k) = ik/(ik + β_j), the lag terms at p = ik.
+fn lag_terms(k: f64, lags: &[f64]) -> Vec<Complex64> {
+    let p = Complex64::new(0.0, k);
+    lags.iter().map(|&beta| p / (p + beta)).collect()
+}
+
+/// The real or the imaginary part: one real equation of a complex residual.
+type Part = fn(Complex64) -> f64;
+
+/// The samples, weights and constraints every step shares.
+struct Data<'a> {
+    samples: &'a Samples,
+    settings: &'a RfaSettings,
+    /// w_rc: the weighting's entry weight times the user's.
+    weights: Vec<Vec<f64>>,
+    scales: Vec<Vec<f64>>,
+    /// Polynomial terms per entry: 2 with `drop_a2`, else 3.
+    n_poly: usize,
+}
+
+impl Data<'_> {
+    fn k_weight(&self, l: usize) -> f64 {
+        self.settings.k_weights.as_ref().map_or(1.0, |w| w[l])
+    }
+
+    fn exact(&self, k: f64) -> bool {
+        (k == 0.0 && self.settings.exact_at_zero) || Some(k) == self.settings.exact_at_k
+    }
+
+    /// One step: the entries `entries` each with their own polynomial terms, sharing m
+    /// unknowns s with coefficients `shared(entry, l)` (m complex values) in each entry's
+    /// model. Returns each entry's [A0, A1, A2] and s.
+    fn solve_block(
+        &self,
+        entries: &[(usize, usize)],
+        m: usize,
+        shared: &dyn Fn(usize, usize) -> Vec<Complex64>,
+    ) -> Result<(Vec<[f64; 3]>, Vec<f64>), SolveFailure> {
+        let np = self.n_poly;
+        let nx = entries.len() * np + m;
+        let (mut rows, mut rhs, mut exact_rows, mut exact_rhs) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (i, &(r, c)) in entries.iter().enumerate() {
+            for (l, &k) in self.samples.k.iter().enumerate() {
+                let p = Complex64::new(0.0, k);
+                let poly = [Complex64::new(1.0, 0.0), p, p * p];
+                let s = shared(i, l);
+                let row = |part: Part| -> Vec<f64> {
+                    let mut v = vec![0.0; nx];
+                    for t in 0..np {
+                        v[i * np + t] = part(poly[t]);
+                    }
+                    for j in 0..m {
+                        v[entries.len() * np + j] = part(s[j]);
+                    }
+                    v
+                };
+                let q = self.samples.q[l][r][c];
+                let w = self.weights[r][c] * self.k_weight(l);
+                let mut parts: Vec<(Part, f64)> = vec![(|z| z.re, q.re)];
+                if k != 0.0 {
+                    parts.push((|z| z.im, q.im));
+                }
+                for (part, value) in parts {
+                    let design = row(part);
+                    if self.exact(k) {
+                        exact_rows.push(design.clone());
+                        exact_rhs.push(value);
+                    }
+                    rows.push(design.iter().map(|v| w * v).collect());
+                    rhs.push(w * value);
+                }
+            }
+        }
+        let x = least_squares(rows, &rhs, exact_rows, &exact_rhs)?;
+        let terms = (0..entries.len())
+            .map(|i| {
+                let mut a = [0.0; 3];
+                a[..np].copy_from_slice(&x[i * np..(i + 1) * np]);
+                a
+            })
+            .collect();
+        Ok((terms, x[entries.len() * np..].to_vec()))
+    }
+
+    /// The weighted objective over rows `rows`.
+    fn objective(&self, fit: &Partial, rows: &[usize]) -> f64 {
+        let mut sum = 0.0;
+        for (l, &k) in self.samples.k.iter().enumerate() {
+            let g = lag_terms(k, &fit.lags);
+            let p = Complex64::new(0.0, k);
+            for &r in rows {
+                for c in 0..self.samples.columns.len() {
+                    let [a0, a1, a2] = fit.terms[r][c];
+                    let lag: Complex64 = (0..fit.lags.len())
+                        .map(|j| g[j] * (fit.d[(r, j)] * fit.e[(j, c)]))
+                        .sum();
+                    let e = a0 + p * a1 + p * p * a2 + lag - self.samples.q[l][r][c];
+                    sum += (self.weights[r][c] * self.k_weight(l)).powi(2) * e.norm_sqr();
+                }
+            }
+        }
+        sum
+    }
+}
+
+/// The fit while it is being made.
+#[derive(Debug, Clone)]
+struct Partial {
+    lags: Vec<f64>,
+    d: DMatrix<f64>,
+    e: DMatrix<f64>,
+    terms: Vec<Vec<[f64; 3]>>,
+}
+
+/// Fits the minimum-state form with m = `lags.len()` states to the samples: from Roger's fit
+/// with these lags, alternating E and D steps until the objective settles, the lags optimised
+/// first when `settings.optimize_lags` (module documentation).
+pub fn fit_minimum_state(
+    samples: &Samples,
+    settings: &RfaSettings,
+    lags: &[f64],
+) -> Result<MinimumState, RfaError> {
+    super::check_samples(samples)?;
+    check(samples, settings, lags.len())?;
+    let scales = entry_scales(&samples.q);
+    let weights = (0..samples.rows.len())
+        .map(|r| {
+            (0..samples.columns.len())
+                .map(|c| {
+                    let user: f64 = settings
+                        .entry_weights
+                        .iter()
+                        .filter(|e| e.row == samples.rows[r] && e.column == samples.columns[c])
+                        .map(|e| e.weight)
+                        .product();
+                    match settings.weighting {
+                        Weighting::Relative => user / scales[r][c],
+                        Weighting::Absolute => user,
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let data = Data {
+        samples,
+        settings,
+        weights,
+        scales,
+        n_poly: if settings.drop_a2 { 2 } else { 3 },
+    };
+    let fitted: Vec<usize> = (0..samples.n_mode_rows.max(1).min(samples.rows.len())).collect();
+    let failed = |failure: SolveFailure, lags: &[f64]| RfaError::Solver {
+        row: "(minimum state)".into(),
+        column: "(all)".into(),
+        k_min: samples.k[0],
+        k_max: samples.k[samples.k.len() - 1],
+        lags: lags.to_vec(),
+        reason: failure.to_string(),
+    };
+    let mut sorted = lags.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let start = roger_start(&data, &fitted, &sorted).map_err(|f| failed(f, &sorted))?;
+    let (mut best, mut lag_evaluations) = (start, 0);
+    if settings.optimize_lags {
+        let k_max = samples.k[samples.k.len() - 1];
+        let warm = RefCell::new((best.clone(), f64::INFINITY));
+        let result = optimize(
+            &sorted,
+            (SEARCH_BOUNDS.0 * k_max, SEARCH_BOUNDS.1 * k_max),
+            SEARCH_EVALUATIONS,
+            |candidate| {
+                let mut fit = warm.borrow().0.clone();
+                fit.lags = candidate.to_vec();
+                match alternate(&data, &fitted, fit, SEARCH_ITERATIONS) {
+                    Ok((fit, value, _, _)) => {
+                        if value < warm.borrow().1 {
+                            *warm.borrow_mut() = (fit, value);
+                        }
+                        value
+                    }
+                    Err(_) => f64::INFINITY,
+                }
+            },
+        );
+        lag_evaluations = result.evaluations;
+        let (mut fit, _) = warm.into_inner();
+        fit.lags = result.lags;
+        best = fit;
+    }
+    let lags = best.lags.clone();
+    let (mut fit, objective, iterations, converged) =
+        alternate(&data, &fitted, best, MAX_ITERATIONS).map_err(|f| failed(f, &lags))?;
+    // The output rows: one D step each with the final E.
+    let outputs: Vec<usize> = (fitted.len()..samples.rows.len()).collect();
+    let solved: Vec<(usize, Vec<[f64; 3]>, Vec<f64>)> = outputs
+        .par_iter()
+        .map(|&r| d_step(&data, &fit, r).map(|(t, d)| (r, t, d)))
+        .collect::<Result<_, _>>()
+        .map_err(|f| failed(f, &lags))?;
+    for (r, terms, d) in solved {
+        fit.terms[r] = terms;
+        for (j, v) in d.into_iter().enumerate() {
+            fit.d[(r, j)] = v;
+        }
+    }
+    let result = MinimumState {
+        lags: fit.lags,
+        d: fit.d,
+        e: fit.e,
+        terms: fit.terms,
+        iterations,
+        converged,
+        objective,
+        lag_evaluations,
+        errors: Vec::new(),
+        overall: ErrorSummary::default(),
+    };
+    Ok(with_errors(result, &data))
+}
+
+/// Every entry's error against the samples, and their summary.
+fn with_errors(mut fit: MinimumState, data: &Data) -> MinimumState {
+    let s = data.samples;
+    let values: Vec<Vec<Vec<Complex64>>> = s.k.iter().map(|&k| fit.evaluate(k)).collect();
+    let mut errors = Vec::new();
+    for r in 0..s.rows.len() {
+        for c in 0..s.columns.len() {
+            let at = |k: f64| {
+                let l = s.k.iter().position(|x| *x == k).unwrap_or(0);
+                values[l][r][c]
+            };
+            errors.push(entry_error(
+                (r, c),
+                &s.k,
+                &s.entry(r, c),
+                data.scales[r][c],
+                at,
+            ));
+        }
+    }
+    fit.overall = summarize(&errors);
+    fit.errors = errors;
+    fit
+}
+
+/// Roger's fit with the same lags on the fitted rows; each lag's coefficient matrix replaced
+/// by its best rank-one approximation σ u vᵀ: D_:j = σ u, E_j: = vᵀ.
+fn roger_start(data: &Data, fitted: &[usize], lags: &[f64]) -> Result<Partial, SolveFailure> {
+    let s = data.samples;
+    let (nr, nc, m) = (s.rows.len(), s.columns.len(), lags.len());
+    let entries: Vec<(usize, usize)> = fitted
+        .iter()
+        .flat_map(|&r| (0..nc).map(move |c| (r, c)))
+        .collect();
+    let coefficients: Vec<Vec<f64>> = entries
+        .par_iter()
+        .map(|&(r, c)| {
+            let p = EntryProblem::new(&s.k, &s.entry(r, c), lags, data.scales[r][c], data.settings);
+            let x = least_squares(p.rows.clone(), &p.rhs, p.exact_rows.clone(), &p.exact_rhs)?;
+            Ok(p.coefficients(&x))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut fit = Partial {
+        lags: lags.to_vec(),
+        d: DMatrix::zeros(nr, m),
+        e: DMatrix::zeros(m, nc),
+        terms: vec![vec![[0.0; 3]; nc]; nr],
+    };
+    for (&(r, c), x) in entries.iter().zip(&coefficients) {
+        fit.terms[r][c] = [x[0], x[1], x[2]];
+    }
+    for j in 0..m {
+        let lag = DMatrix::from_fn(fitted.len(), nc, |i, c| coefficients[i * nc + c][3 + j]);
+        let svd = lag.svd(true, true);
+        let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+            continue;
+        };
+        let sigma = svd.singular_values[0];
+        for (i, &r) in fitted.iter().enumerate() {
+            fit.d[(r, j)] = sigma * u[(i, 0)];
+        }
+        for c in 0..nc {
+            fit.e[(j, c)] = v_t[(0, c)];
+        }
+    }
+    Ok(fit)
+}
+
+/// E step of column c: its A on every fitted row and E_:c, with D fixed.
+fn e_step(
+    data: &Data,
+    fit: &Partial,
+    fitted: &[usize],
+    c: usize,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), SolveFailure> {
+    let entries: Vec<(usize, usize)> = fitted.iter().map(|&r| (r, c)).collect();
+    let g: Vec<Vec<Complex64>> = data
+        .samples
+        .k
+        .iter()
+        .map(|&k| lag_terms(k, &fit.lags))
+        .collect();
+    let m = fit.lags.len();
+    data.solve_block(&entries, m, &|i, l| {
+        let r = entries[i].0;
+        (0..m).map(|j| g[l][j] * fit.d[(r, j)]).collect()
+    })
+}
+
+/// D step of row r: its A on every column and D_r:, with E fixed.
+fn d_step(data: &Data, fit: &Partial, r: usize) -> Result<(Vec<[f64; 3]>, Vec<f64>), SolveFailure> {
+    let entries: Vec<(usize, usize)> = (0..data.samples.columns.len()).map(|c| (r, c)).collect();
+    let g: Vec<Vec<Complex64>> = data
+        .samples
+        .k
+        .iter()
+        .map(|&k| lag_terms(k, &fit.lags))
+        .collect();
+    let m = fit.lags.len();
+    data.solve_block(&entries, m, &|i, l| {
+        let c = entries[i].1;
+        (0..m).map(|j| g[l][j] * fit.e[(j, c)]).collect()
+    })
+}
+
+/// Alternating E and D steps from `fit` until the objective falls by less than
+/// [`RELATIVE_TOLERANCE`] of itself, at most `max_iterations`: (fit, objective, iterations,
+/// converged).
+fn alternate(
+    data: &Data,
+    fitted: &[usize],
+    mut fit: Partial,
+    max_iterations: usize,
+) -> Result<(Partial, f64, usize, bool), SolveFailure> {
+    let nc = data.samples.columns.len();
+    let mut previous = data.objective(&fit, fitted);
+    for iteration in 1..=max_iterations {
+        let columns: Vec<_> = (0..nc)
+            .into_par_iter()
+            .map(|c| e_step(data, &fit, fitted, c))
+            .collect::<Result<_, _>>()?;
+        for (c, (terms, e)) in columns.into_iter().enumerate() {
+            for (&r, t) in fitted.iter().zip(terms) {
+                fit.terms[r][c] = t;
+            }
+            for (j, v) in e.into_iter().enumerate() {
+                fit.e[(j, c)] = v;
+            }
+        }
+        let rows: Vec<_> = fitted
+            .par_iter()
+            .map(|&r| d_step(data, &fit, r))
+            .collect::<Result<_, _>>()?;
+        for (&r, (terms, d)) in fitted.iter().zip(rows) {
+            fit.terms[r] = terms;
+            for (j, v) in d.into_iter().enumerate() {
+                fit.d[(r, j)] = v;
+            }
+        }
+        normalise(&mut fit);
+        let value = data.objective(&fit, fitted);
+        if previous - value <= RELATIVE_TOLERANCE * previous {
+            return Ok((fit, value.min(previous), iteration, true));
+        }
+        previous = value;
+    }
+    Ok((fit, previous, max_iterations, false))
+}
+
+/// Each row of E scaled to unit largest magnitude, its column of D the other way.
+fn normalise(fit: &mut Partial) {
+    for j in 0..fit.lags.len() {
+        let size = fit.e.row(j).iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if size > 0.0 {
+            fit.e.row_mut(j).scale_mut(1.0 / size);
+            fit.d.column_mut(j).scale_mut(size);
+        }
+    }
+}
+
+/// m >= 1 and small enough for the data to determine it; the constraints satisfiable in
+/// every step.
+fn check(samples: &Samples, settings: &RfaSettings, m: usize) -> Result<(), RfaError> {
+    let bad = |key: &str, message: String| {
+        RfaError::Settings(SettingsError {
+            key: key.into(),
+            message,
+        })
+    };
+    if m == 0 {
+        return Err(bad(
+            "n_states",
+            "must be >= 1 (the number of aerodynamic states)".into(),
+        ));
+    }
+    let nk = samples.k.len();
+    let equations = 2 * nk - samples.k.iter().filter(|&&k| k == 0.0).count();
+    let np = if settings.drop_a2 { 2 } else { 3 };
+    let exact: usize = samples
+        .k
+        .iter()
+        .map(|&k| {
+            let exact = (k == 0.0 && settings.exact_at_zero) || Some(k) == settings.exact_at_k;
+            match (exact, k == 0.0) {
+                (false, _) => 0,
+                (true, true) => 1,
+                (true, false) => 2,
+            }
+        })
+        .sum();
+    let fitted = samples.n_mode_rows.max(1).min(samples.rows.len());
+    let nc = samples.columns.len();
+    // Each step needs at least as many equations as unknowns, per entry block.
+    let most = (fitted * (equations - np)).min(nc * (equations - np));
+    if equations <= np || m > most {
+        return Err(bad(
+            "n_states",
+            format!(
+                "{m} states cannot be determined from {nk} k samples ({fitted} fitted rows, \
+                 {nc} columns): at most {most}"
+            ),
+        ));
+    }
+    // The exact rows of a step (per entry) must not outnumber its unknowns.
+    if exact > np && (fitted * (exact - np) > m || nc * (exact - np) > m) {
+        return Err(bad(
+            "exact_at_k",
+            format!(
+                "exact_at_zero, exact_at_k{} ask {exact} equalities per entry of {np} \
+                 polynomial terms: the minimum-state steps then need at least {} states; drop \
+                 a constraint or raise n_states",
+                if settings.drop_a2 { " and drop_a2" } else { "" },
+                (fitted.max(nc)) * (exact - np)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Samples of a known MS model: 3 rows (2 modes), 3 columns, m = 2.
+    fn synthetic(ks: &[f64]) -> (Samples, MinimumState) {
+        let truth = MinimumState {
+            lags: vec![0.15, 0.6],
+            d: DMatrix::from_row_slice(3, 2, &[1.0, -0.5, 0.3, 2.0, -1.2, 0.7]),
+            e: DMatrix::from_row_slice(2, 3, &[0.8, -0.2, 1.0, 0.1, 1.0, -0.6]),
+            terms: vec![
+                vec![[1.0, 0.5, -0.2], [0.3, -0.1, 0.05], [-2.0, 1.0, 0.1]],
+                vec![[0.4, 0.2, 0.3], [1.5, 0.8, -0.4], [0.2, -0.3, 0.0]],
+                vec![[-0.7, 0.1, 0.2], [0.9, -0.6, 0.1], [0.5, 0.4, -0.1]],
+            ],
+            iterations: 0,
+            converged: true,
+            objective: 0.0,
+            lag_evaluations: 0,
+            errors: Vec::new(),
+            overall: ErrorSummary::default(),
+        };
+        let samples = Samples {
+            k: ks.to_vec(),
+            rows: vec!["a".into(), "b".into(), "out".into()],
+            columns: vec!["a".into(), "b".into(), "gust".into()],
+            gust: vec![false, false, true],
+            n_mode_rows: 2,
+            q: ks.iter().map(|&k| truth.evaluate(k)).collect(),
+            warnings: Vec::new(),
+        };
+        (samples, truth)
+    }
+
+    const KS: [f64; 9] = [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.2, 2.0];
+
+    /// Data made by a known MS model are recovered, given the true lags, to 1e-8 of each
+    /// entry's size (the alternating steps converge to the exact representation).
+    #[test]
+    fn a_known_minimum_state_model_is_recovered() {
+        let (samples, truth) = synthetic(&KS);
+        let fit = fit_minimum_state(&samples, &RfaSettings::default(), &truth.lags).unwrap();
+        assert!(
+            fit.overall.max_rel < 1e-8,
+            "{:?} after {} iterations",
+            fit.overall,
+            fit.iterations
+        );
+        // Off the samples too.
+        for k in [0.03, 0.7, 1.7] {
+            let (a, b) = (fit.evaluate(k), truth.evaluate(k));
+            for r in 0..3 {
+                for c in 0..3 {
+                    assert!((a[r][c] - b[r][c]).norm() < 1e-7 * b[r][c].norm().max(1.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_objective_never_increases_and_q0_stays_exact() {
+        let (mut samples, truth) = synthetic(&KS);
+        // Perturb the data so that no exact fit exists.
+        for (l, q) in samples.q.iter_mut().enumerate() {
+            q[0][1] += Complex64::new(0.02 * (l as f64).sin(), 0.01 * l as f64);
+        }
+        let data = Data {
+            samples: &samples,
+            settings: &RfaSettings::default(),
+            weights: vec![vec![1.0; 3]; 3],
+            scales: vec![vec![1.0; 3]; 3],
+            n_poly: 3,
+        };
+        let fitted = [0, 1];
+        let mut fit = roger_start(&data, &fitted, &[0.1, 0.9]).unwrap();
+        let mut previous = data.objective(&fit, &fitted);
+        for _ in 0..20 {
+            let (next, value, _, _) = alternate(&data, &fitted, fit, 1).unwrap();
+            assert!(value <= previous * (1.0 + 1e-12), "{value} > {previous}");
+            previous = value;
+            fit = next;
+        }
+        let q0 = fit.terms.clone();
+        for r in 0..2 {
+            for c in 0..3 {
+                assert!((q0[r][c][0] - samples.q[0][r][c].re).abs() < 1e-9);
+            }
+        }
+        let _ = truth;
+    }
+
+    #[test]
+    fn impossible_state_counts_and_constraints_are_named() {
+        let (samples, _) = synthetic(&KS[..3]);
+        let e = fit_minimum_state(&samples, &RfaSettings::default(), &[]).unwrap_err();
+        assert!(e.to_string().contains("`n_states`: must be >= 1"), "{e}");
+        let lags: Vec<f64> = (1..=12).map(|j| 0.1 * j as f64).collect();
+        let e = fit_minimum_state(&samples, &RfaSettings::default(), &lags).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("cannot be determined from 3 k samples"),
+            "{e}"
+        );
+        let (samples, _) = synthetic(&KS);
+        let settings = RfaSettings {
+            drop_a2: true,
+            exact_at_k: Some(0.5),
+            ..RfaSettings::default()
+        };
+        let e = fit_minimum_state(&samples, &settings, &[0.2]).unwrap_err();
+        assert!(
+            e.to_string().contains("`exact_at_k`") && e.to_string().contains("raise n_states"),
+            "{e}"
+        );
+    }
+}
