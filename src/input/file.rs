@@ -229,6 +229,10 @@ pub struct ModeInput {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RfaInput {
+    /// "roger" (default) or "minimum_state".
+    pub method: Option<String>,
+    /// The minimum-state form's number of aerodynamic states.
+    pub n_states: Option<i64>,
     /// Reduced frequencies to sample (default [`crate::rfa::settings::DEFAULT_K`]).
     pub k: Option<Vec<f64>>,
     /// Explicit lags β_j of the motion columns (or give `n_lags`).

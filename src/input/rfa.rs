@@ -2,7 +2,9 @@
 
 use crate::aero::gaf::GafLayout;
 use crate::aero::{AeroModel, ModeKind};
-use crate::rfa::settings::{EntryWeight, LagChoice, LagRule, MAX_LAGS, RfaSettings, Weighting};
+use crate::rfa::settings::{
+    EntryWeight, LagChoice, LagRule, MAX_LAGS, Method, RfaSettings, Weighting,
+};
 
 use super::file::RfaInput;
 use super::{Checked, Validator};
@@ -33,7 +35,19 @@ impl Validator<'_> {
             }
         };
         let defaults = RfaSettings::default();
-        let lags = lag_choice("lags", "n_lags", &r.lags, r.n_lags)?.unwrap_or(defaults.lags);
+        let method = self.rfa_method(r)?;
+        let default_lags = match method {
+            Method::MinimumState { n_states } => LagChoice::Count(n_states),
+            Method::Roger => defaults.lags.clone(),
+        };
+        if matches!(method, Method::MinimumState { .. }) && r.n_lags.is_some() {
+            return Err(self.error(
+                "rfa.n_lags",
+                "the minimum-state form has one lag per state: give n_states (and optionally \
+                 lags = [..] with that many values), not n_lags",
+            ));
+        }
+        let lags = lag_choice("lags", "n_lags", &r.lags, r.n_lags)?.unwrap_or(default_lags);
         let gust_lags = lag_choice("gust_lags", "gust_n_lags", &r.gust_lags, r.gust_n_lags)?;
         let lag_rule = match r.lag_rule.as_deref() {
             None | Some("karpel") => LagRule::Karpel,
@@ -74,6 +88,7 @@ impl Validator<'_> {
             })
             .collect();
         let settings = RfaSettings {
+            method,
             k: r.k.clone(),
             lags,
             lag_rule,
@@ -110,5 +125,33 @@ impl Validator<'_> {
             )
             .map_err(|e| self.error(e.key, e.message))?;
         Ok(settings)
+    }
+
+    /// `[rfa] method` and `n_states`.
+    fn rfa_method(&self, r: &RfaInput) -> Checked<Method> {
+        match (r.method.as_deref(), r.n_states) {
+            (None | Some("roger"), None) => Ok(Method::Roger),
+            (None | Some("roger"), Some(_)) => Err(self.error(
+                "rfa.n_states",
+                "belongs to method = \"minimum_state\" (Roger's form has n_lags per column)",
+            )),
+            (Some("minimum_state"), Some(n)) if (1..=MAX_LAGS as i64).contains(&n) => {
+                Ok(Method::MinimumState {
+                    n_states: n as usize,
+                })
+            }
+            (Some("minimum_state"), Some(n)) => Err(self.error(
+                "rfa.n_states",
+                format!("must be an integer from 1 to {MAX_LAGS}, got {n}"),
+            )),
+            (Some("minimum_state"), None) => Err(self.error(
+                "rfa.n_states",
+                "missing: method = \"minimum_state\" needs the number of aerodynamic states",
+            )),
+            (Some(other), _) => Err(self.error(
+                "rfa.method",
+                format!("unknown method `{other}`; allowed: \"roger\", \"minimum_state\""),
+            )),
+        }
     }
 }

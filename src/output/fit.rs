@@ -7,7 +7,11 @@
 //! `error` (`max_rel`, `rms_rel`, per part and per entry, see [`crate::rfa::accuracy`]). With a
 //! separate gust lag set also `gust_lags`, `gust_columns` and `gust_terms` (A0, A1, A2, Ag1, ...
 //! rows × gust columns); the gust columns' lag terms in `terms` are then zero. Rebuilding
-//! `Q̃(ik) = Σ_t terms[t] basis_t(ik)` with those lags gives the reported errors.
+//! `Q̃(ik) = Σ_t terms[t] basis_t(ik)` with those lags gives the reported errors. Every fit also
+//! gives `method` ("roger" or "minimum_state") and `aero_states` (the lag states it adds to
+//! the state space); a minimum-state fit gives `terms` A0, A1, A2 only and `lags` (β), `R`
+//! (the diagonal -β), `D` (rows x m) and `E` (m x columns): Q̃ = A0 + A1 p + A2 p² +
+//! D (pI - R)⁻¹ E p.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -63,6 +67,28 @@ pub fn fit_json(fit: &Fit, header: Map<String, Value>) -> Value {
         ),
     );
     out.insert("terms".into(), json!(fit.terms()));
+    out.insert("method".into(), json!(settings.method.name()));
+    out.insert("aero_states".into(), json!(fit.aero_states()));
+    if let Some(ms) = &fit.minimum_state {
+        // Q̃ = A0 + A1 p + A2 p² + D (pI - R)⁻¹ E p, R = diag(R).
+        let rows = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+            (0..m.nrows())
+                .map(|i| m.row(i).iter().copied().collect())
+                .collect()
+        };
+        out.insert("lags".into(), json!(ms.lags));
+        out.insert(
+            "R".into(),
+            json!(ms.lags.iter().map(|b| -b).collect::<Vec<_>>()),
+        );
+        out.insert("D".into(), json!(rows(&ms.d)));
+        out.insert("E".into(), json!(rows(&ms.e)));
+        out.insert(
+            "minimum_state".into(),
+            json!({"iterations": ms.iterations, "converged": ms.converged,
+                   "objective": ms.objective, "lag_evaluations": ms.lag_evaluations}),
+        );
+    }
     if let (Some(lags), Some(terms)) = (&fit.gust_lags, fit.gust_terms()) {
         out.insert("gust_lags".into(), json!(lags));
         out.insert("gust_terms".into(), json!(terms));
@@ -229,11 +255,7 @@ pub fn entry_figure(fit: &Fit, row: usize, column: usize) -> Vec<Series> {
     let curve: Vec<(f64, Complex64)> = (0..=n)
         .map(|i| {
             let k = k_max * i as f64 / n as f64;
-            let lags = fit.lags_of(column);
-            (
-                k,
-                crate::rfa::problem::evaluate(k, lags, &fit.coefficients[row][column]),
-            )
+            (k, fit.evaluate_entry(row, column, k))
         })
         .collect();
     vec![

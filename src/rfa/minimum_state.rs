@@ -74,6 +74,15 @@ impl MinimumState {
         self.lags.len()
     }
 
+    /// The lag part Σ_j D_ij g_j(k) E_jc of entry (i, c).
+    pub fn lag_part(&self, i: usize, c: usize, k: f64) -> Complex64 {
+        lag_terms(k, &self.lags)
+            .iter()
+            .enumerate()
+            .map(|(j, g)| g * (self.d[(i, j)] * self.e[(j, c)]))
+            .sum()
+    }
+
     /// Q̃(ik), `[row][column]`.
     pub fn evaluate(&self, k: f64) -> Vec<Vec<Complex64>> {
         let g = lag_terms(k, &self.lags);

@@ -130,6 +130,9 @@ pub struct Fit {
     pub warnings: Vec<String>,
     /// Every element's Δp/q with the same lags, when asked for ([`pressure`]).
     pub pressure: Option<pressure::PressureFit>,
+    /// The minimum-state form's lags, D and E ([`minimum_state`]); `coefficients` then hold
+    /// A0, A1, A2 only and `lags` is empty.
+    pub minimum_state: Option<minimum_state::MinimumState>,
 }
 
 impl Fit {
@@ -169,6 +172,26 @@ impl Fit {
             optimizations: Vec::new(),
             warnings: Vec::new(),
             pressure: None,
+            minimum_state: None,
+        }
+    }
+
+    /// The number of aerodynamic (lag) states the form adds to a state space.
+    pub fn aero_states(&self) -> usize {
+        match &self.minimum_state {
+            Some(ms) => ms.n_states(),
+            None => (0..self.samples.columns.len())
+                .map(|j| self.lags_of(j).len())
+                .sum(),
+        }
+    }
+
+    /// Q̃_ij(ik) of one entry.
+    pub fn evaluate_entry(&self, i: usize, j: usize, k: f64) -> Complex64 {
+        let polynomial = problem::evaluate(k, self.lags_of(j), &self.coefficients[i][j]);
+        match &self.minimum_state {
+            Some(ms) => polynomial + ms.lag_part(i, j, k),
+            None => polynomial,
         }
     }
 
@@ -182,12 +205,10 @@ impl Fit {
 
     /// Q̃(ik), `[row][column]`.
     pub fn evaluate(&self, k: f64) -> Vec<Vec<Complex64>> {
-        self.coefficients
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .enumerate()
-                    .map(|(j, c)| problem::evaluate(k, self.lags_of(j), c))
+        (0..self.coefficients.len())
+            .map(|i| {
+                (0..self.coefficients[i].len())
+                    .map(|j| self.evaluate_entry(i, j, k))
                     .collect()
             })
             .collect()
@@ -332,6 +353,9 @@ pub const OPTIMIZE_EVALUATIONS_PER_LAG: usize = 100;
 pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
     check_samples(samples)?;
     settings.check(&samples.k, Some((&samples.rows, &samples.columns)))?;
+    if let settings::Method::MinimumState { .. } = settings.method {
+        return fit_minimum_state(samples, settings);
+    }
     let k_max = samples.k[samples.k.len() - 1];
     let scales = entry_scales(&samples.q);
     let entry_weights: Vec<Vec<f64>> = (0..samples.rows.len())
@@ -439,8 +463,52 @@ pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
         optimizations,
         warnings: samples.warnings.clone(),
         pressure: None,
+        minimum_state: None,
     };
     measure(&mut fit, &scales);
+    Ok(fit)
+}
+
+/// The minimum-state fit as a [`Fit`]: A0, A1, A2 in `coefficients`, the lag part in
+/// `minimum_state`, errors measured from them.
+fn fit_minimum_state(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
+    let k_max = samples.k[samples.k.len() - 1];
+    let lags = match &settings.lags {
+        LagChoice::Given(v) => v.clone(),
+        LagChoice::Count(n) => lags::default_lags(settings.lag_rule, *n, k_max),
+    };
+    let ms = minimum_state::fit_minimum_state(samples, settings, &lags)?;
+    let coefficients = ms
+        .terms
+        .iter()
+        .map(|row| row.iter().map(|t| t.to_vec()).collect())
+        .collect();
+    let mut fit = Fit {
+        samples: samples.clone(),
+        settings: settings.clone(),
+        lags: Vec::new(),
+        gust_lags: None,
+        coefficients,
+        errors: Vec::new(),
+        overall: ErrorSummary::default(),
+        motion_error: None,
+        gust_error: None,
+        optimizations: Vec::new(),
+        warnings: samples.warnings.clone(),
+        pressure: None,
+        minimum_state: Some(ms),
+    };
+    if let Some(ms) = &fit.minimum_state
+        && !ms.converged
+    {
+        fit.warnings.push(format!(
+            "the minimum-state iterations stopped after {} without settling to a relative \
+             change of {:e}",
+            ms.iterations,
+            minimum_state::RELATIVE_TOLERANCE
+        ));
+    }
+    measure(&mut fit, &entry_scales(&samples.q));
     Ok(fit)
 }
 
@@ -451,14 +519,12 @@ fn measure(fit: &mut Fit, scales: &[Vec<f64>]) {
     let mut errors = Vec::new();
     for i in 0..s.rows.len() {
         for j in 0..s.columns.len() {
-            let lags = fit.lags_of(j);
-            let c = &fit.coefficients[i][j];
             errors.push(entry_error(
                 (i, j),
                 &s.k,
                 &s.entry(i, j),
                 scales[i][j],
-                |k| problem::evaluate(k, lags, c),
+                |k| fit.evaluate_entry(i, j, k),
             ));
         }
     }

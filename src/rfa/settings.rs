@@ -71,6 +71,25 @@ pub enum Weighting {
     Absolute,
 }
 
+/// The rational form fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Roger (1977): one lag state per column and lag ([`super::problem`]).
+    Roger,
+    /// Karpel's minimum state: `n_states` lag states shared by every column
+    /// ([`super::minimum_state`]); its lags are `lags` (n_states of them).
+    MinimumState { n_states: usize },
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Roger => "roger",
+            Method::MinimumState { .. } => "minimum_state",
+        }
+    }
+}
+
 /// A weight on one entry of Q, by row and column name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EntryWeight {
@@ -82,6 +101,8 @@ pub struct EntryWeight {
 /// Every option of the fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RfaSettings {
+    /// Roger's form or the minimum-state form.
+    pub method: Method,
     /// Reduced frequencies to sample; `None` means [`DEFAULT_K`].
     pub k: Option<Vec<f64>>,
     /// Lags of the motion (and control) columns.
@@ -106,6 +127,7 @@ pub struct RfaSettings {
 impl Default for RfaSettings {
     fn default() -> Self {
         RfaSettings {
+            method: Method::Roger,
             k: None,
             lags: LagChoice::Count(DEFAULT_N_LAGS),
             lag_rule: LagRule::Karpel,
@@ -178,6 +200,24 @@ impl RfaSettings {
         names: Option<(&[String], &[String])>,
     ) -> Result<(), SettingsError> {
         self.check_k(ks)?;
+        if let Method::MinimumState { n_states } = self.method {
+            if self.gust_lags.is_some() {
+                return Err(error(
+                    "rfa.gust_lags",
+                    "the minimum-state form shares its lags across every column; give no gust lags",
+                ));
+            }
+            if self.lags.len() != n_states {
+                return Err(error(
+                    "rfa.lags",
+                    format!(
+                        "{} lags for n_states = {n_states}: the minimum-state form has one lag per \
+                         state",
+                        self.lags.len()
+                    ),
+                ));
+            }
+        }
         let mut sorted = ks.to_vec();
         sorted.sort_by(f64::total_cmp);
         for (key, lags) in [

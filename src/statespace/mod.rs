@@ -17,7 +17,11 @@
 //!
 //! the standard Roger realisation (Karpel, J. Aircraft 19(3), 1982, Eq. 7, with E = I: one
 //! lag state per aerodynamic coordinate and lag; β_{c,j} the lags of column c, the gust
-//! column's own set when fitted with `gust_lags`). The structure (Wright & Cooper, 2nd ed.,
+//! column's own set when fitted with `gust_lags`). The minimum-state form
+//! ([`crate::rfa::minimum_state`]) has instead m shared states `lag_ms_<j>` (after the
+//! Roger lag states' place), x_j' = -(U/b) β_j x_j + Σ_c E_jc ξ_c', and adds
+//! q∞ b³ Σ_j D_rj x_j to F_r; the gust column is one more column of E (shared states: the
+//! fewest, and the fit weighs the gust with the modes). The structure (Wright & Cooper, 2nd ed.,
 //! §§ 13-14) is `M q'' + C q' + K q = Tᵀ F_modes`; moving the A2 q'' term to the left,
 //!
 //! ```text
@@ -174,6 +178,12 @@ fn layout(
         for (j, &beta) in fit.lags_of(c).iter().enumerate() {
             lags.push((c, j, beta));
             states.push(signal(format!("lag.{column}.{}", j + 1), column_unit(c)));
+        }
+    }
+    // The minimum-state form's shared lag states (Karpel 1982, Eq. 9).
+    if let Some(ms) = &fit.minimum_state {
+        for j in 1..=ms.n_states() {
+            states.push(signal(format!("lag_ms_{j}"), "1"));
         }
     }
     // Index of δ (and δ') of each actuator.
@@ -434,6 +444,12 @@ impl Assembly<'_> {
         for (l, &(c, j, _)) in self.lags.iter().enumerate() {
             f[(0, self.lag0 + l)] += self.coef(r, c, 3 + j);
         }
+        // Minimum state: + Σ_j D_rj x_j.
+        if let Some(ms) = &self.fit.minimum_state {
+            for j in 0..ms.n_states() {
+                f[(0, self.lag0 + self.lags.len() + j)] += ms.d[(r, j)];
+            }
+        }
         f * self.qb3
     }
 
@@ -479,6 +495,18 @@ impl Assembly<'_> {
             let mut row = xi.xi1.row(c).into_owned();
             row[(0, self.lag0 + l)] -= self.airspeed / self.semichord * beta;
             ab.row_mut(self.lag0 + l).copy_from(&row);
+        }
+        // Minimum state (Karpel 1982, Eq. 9, in time): x_j' = -(U/b) β_j x_j + Σ_c E_jc ξ_c'.
+        if let Some(ms) = &self.fit.minimum_state {
+            let first = self.lag0 + self.lags.len();
+            for (j, &beta) in ms.lags.iter().enumerate() {
+                let mut row = DMatrix::zeros(1, self.nz);
+                for c in 0..self.n_columns {
+                    row += xi.xi1.row(c) * ms.e[(j, c)];
+                }
+                row[(0, first + j)] -= self.airspeed / self.semichord * beta;
+                ab.row_mut(first + j).copy_from(&row);
+            }
         }
         for (i, row) in &xi.actuator_rows {
             ab.row_mut(*i).copy_from(row);
@@ -688,6 +716,7 @@ mod tests {
             optimizations: Vec::new(),
             warnings: Vec::new(),
             pressure: None,
+            minimum_state: None,
         };
         (structure, fit)
     }

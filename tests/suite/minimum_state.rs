@@ -136,3 +136,115 @@ fn goland_wing_with_half_of_rogers_states() {
         }
     }
 }
+
+/// The minimum-state form through the pipeline on the BACT section (coarse mesh, flap and
+/// gust): `doublet fit --json` gives method, aero_states, R, D and E that rebuild the reported
+/// error; the state space has the m shared states `lag_ms_<j>`, and its frequency response
+/// equals, to round-off, the aeroelastic solution with the fitted Q̃(ik) (the lag-free form
+/// through Q̃ at each k, [`doublet::frequency::response::DirectModel`]): the realisation is
+/// exact.
+#[test]
+fn minimum_state_through_fit_and_state_space() {
+    use doublet::frequency::response::{DirectModel, Excitation, state_space_response};
+    use doublet::input::parse;
+
+    let m = 6;
+    let scenario = crate::common::Scenario::bact_section_with_flap()
+        .remove("rfa.n_lags")
+        .insert("rfa.method", "minimum_state")
+        .insert("rfa.n_states", m as i64);
+    let dir = crate::common::temp_dir("minimum_state", "fit");
+    let file = scenario.clone().named("ms_fit").write(&dir);
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_doublet"))
+        .args(["fit", "--json", "--no-files"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(v["method"], "minimum_state");
+    assert_eq!(v["aero_states"], m);
+    let r: Vec<f64> = serde_json::from_value(v["R"].clone()).unwrap();
+    let d: Vec<Vec<f64>> = serde_json::from_value(v["D"].clone()).unwrap();
+    let e: Vec<Vec<f64>> = serde_json::from_value(v["E"].clone()).unwrap();
+    let terms: Vec<Vec<Vec<f64>>> = serde_json::from_value(v["terms"].clone()).unwrap();
+    assert_eq!(terms.len(), 3);
+    assert_eq!(r.len(), m);
+    // Rebuild Q̃ from the JSON and its max relative error over the samples.
+    let rows = d.len();
+    let columns = e[0].len();
+    let mut worst = 0.0f64;
+    let mut scales = vec![vec![0.0f64; columns]; rows];
+    for sample in v["samples"].as_array().unwrap() {
+        let q: Vec<Vec<[f64; 2]>> = serde_json::from_value(sample["Q"].clone()).unwrap();
+        for (i, row) in q.iter().enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                scales[i][j] = scales[i][j].max(x[0].hypot(x[1]));
+            }
+        }
+    }
+    for sample in v["samples"].as_array().unwrap() {
+        let k = sample["k"].as_f64().unwrap();
+        let p = Complex64::new(0.0, k);
+        let q: Vec<Vec<[f64; 2]>> = serde_json::from_value(sample["Q"].clone()).unwrap();
+        for i in 0..rows {
+            for j in 0..columns {
+                let mut fitted = terms[0][i][j] + p * terms[1][i][j] + p * p * terms[2][i][j];
+                for l in 0..m {
+                    fitted += d[i][l] * e[l][j] * p / (p - r[l]);
+                }
+                let sampled = Complex64::new(q[i][j][0], q[i][j][1]);
+                worst = worst.max((fitted - sampled).norm() / scales[i][j].max(1e-300));
+            }
+        }
+    }
+    let reported = v["error"]["max_rel"].as_f64().unwrap();
+    assert!(
+        (worst - reported).abs() < 1e-9 * reported.max(1e-12),
+        "{worst} vs {reported}"
+    );
+
+    // The state space realises Q̃ exactly.
+    let case = parse(&scenario.text(), &file).unwrap();
+    let (model, fit) = case.build_model(&doublet::progress::Silent).unwrap();
+    let lag_states: Vec<&str> = model
+        .states
+        .iter()
+        .map(|s| s.name.as_str())
+        .filter(|n| n.starts_with("lag"))
+        .collect();
+    assert_eq!(
+        lag_states,
+        (1..=m).map(|j| format!("lag_ms_{j}")).collect::<Vec<_>>()
+    );
+    let plant = case.plant.as_ref().unwrap();
+    let flight = case.run.as_ref().unwrap().flight;
+    let direct = DirectModel::new(plant, case.semichord, flight, case.units, &fit.samples);
+    let inputs = [
+        Excitation::Gust,
+        Excitation::named(&model, "command.flap").unwrap(),
+    ];
+    let mut largest = 0.0f64;
+    for f in [0.0, 1.0, 3.3, 5.2, 12.0, 40.0] {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let k = direct.reduced_frequency(w);
+        let through = direct.at(k, &fit.evaluate(k)).unwrap();
+        let expected = state_space_response(&through, w, &inputs).unwrap();
+        let got = state_space_response(&model, w, &inputs).unwrap();
+        for (a, b) in expected.iter().flatten().zip(got.iter().flatten()) {
+            let diff = (a - b).norm() / a.norm().max(1e-300);
+            if a.norm() > 1e-12 {
+                largest = largest.max(diff);
+            }
+        }
+    }
+    eprintln!(
+        "minimum state {m}: fit max rel {:.3} %, realisation error {largest:.2e}",
+        100.0 * reported
+    );
+    assert!(largest < 1e-8, "{largest}");
+}
