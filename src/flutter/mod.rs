@@ -287,7 +287,7 @@ fn solve(
     if settings.method.eigen() {
         let fit = fit.ok_or(FlutterError::NoFit)?;
         result.fit_error = Some((fit.overall.max_rel, fit.overall.rms_rel));
-        result.lags = fit.lags.clone();
+        result.lags = fit.state_lags().to_vec();
         for w in &fit.warnings {
             push_once(&mut result.warnings, w);
         }

@@ -74,7 +74,7 @@ pub fn model_value(case: &Case, m: &StateSpace, fit: &rfa::Fit) -> Value {
             "altitude": s.flight.altitude,
             "dynamic_pressure": s.flight.dynamic_pressure(),
         })),
-        "lags": fit.lags,
+        "lags": fit.state_lags(),
         "gust_lags": fit.gust_lags,
         "feedback": setup.and_then(|s| s.feedback.as_ref()).map(|g| json!({
             "inputs": g.inputs, "outputs": g.outputs, "states": g.states, "K": g.k,
@@ -153,7 +153,7 @@ pub fn summary_json(case: &Case, result: &RunResult) -> Value {
                   "closed_loop_max_real_eigenvalue": result.closed_loop_max_real_eigenvalue},
         "feedback": setup.and_then(|s| s.feedback.as_ref()).map(|g| json!({
             "inputs": g.inputs, "outputs": g.outputs, "states": g.states, "K": g.k})),
-        "fit": {"k": result.fit.samples.k, "lags": result.fit.lags, "gust_lags": result.fit.gust_lags,
+        "fit": {"k": result.fit.samples.k, "lags": result.fit.state_lags(), "gust_lags": result.fit.gust_lags,
                 "max_rel_error": result.fit.overall.max_rel, "rms_rel_error": result.fit.overall.rms_rel},
         "peaks": out_peaks,
         "input_peaks": in_peaks,

@@ -495,7 +495,7 @@ fn check(samples: &Samples, settings: &RfaSettings, m: usize) -> Result<(), RfaE
     };
     if m == 0 {
         return Err(bad(
-            "n_states",
+            "rfa.n_states",
             "must be >= 1 (the number of aerodynamic states)".into(),
         ));
     }
@@ -520,7 +520,7 @@ fn check(samples: &Samples, settings: &RfaSettings, m: usize) -> Result<(), RfaE
     let most = (fitted * (equations - np)).min(nc * (equations - np));
     if equations <= np || m > most {
         return Err(bad(
-            "n_states",
+            "rfa.n_states",
             format!(
                 "{m} states cannot be determined from {nk} k samples ({fitted} fitted rows, \
                  {nc} columns): at most {most}"
@@ -530,7 +530,7 @@ fn check(samples: &Samples, settings: &RfaSettings, m: usize) -> Result<(), RfaE
     // The exact rows of a step (per entry) must not outnumber its unknowns.
     if exact > np && (fitted * (exact - np) > m || nc * (exact - np) > m) {
         return Err(bad(
-            "exact_at_k",
+            "rfa.exact_at_k",
             format!(
                 "exact_at_zero, exact_at_k{} ask {exact} equalities per entry of {np} \
                  polynomial terms: the minimum-state steps then need at least {} states; drop \
@@ -638,7 +638,10 @@ mod tests {
     fn impossible_state_counts_and_constraints_are_named() {
         let (samples, _) = synthetic(&KS[..3]);
         let e = fit_minimum_state(&samples, &RfaSettings::default(), &[]).unwrap_err();
-        assert!(e.to_string().contains("`n_states`: must be >= 1"), "{e}");
+        assert!(
+            e.to_string().contains("`rfa.n_states`: must be >= 1"),
+            "{e}"
+        );
         let lags: Vec<f64> = (1..=12).map(|j| 0.1 * j as f64).collect();
         let e = fit_minimum_state(&samples, &RfaSettings::default(), &lags).unwrap_err();
         assert!(
@@ -654,7 +657,7 @@ mod tests {
         };
         let e = fit_minimum_state(&samples, &settings, &[0.2]).unwrap_err();
         assert!(
-            e.to_string().contains("`exact_at_k`") && e.to_string().contains("raise n_states"),
+            e.to_string().contains("`rfa.exact_at_k`") && e.to_string().contains("raise n_states"),
             "{e}"
         );
     }

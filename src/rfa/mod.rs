@@ -186,6 +186,14 @@ impl Fit {
         }
     }
 
+    /// The lags of the motion columns' states: Roger's `lags`, or the minimum-state lags.
+    pub fn state_lags(&self) -> &[f64] {
+        match &self.minimum_state {
+            Some(ms) => &ms.lags,
+            None => &self.lags,
+        }
+    }
+
     /// Q̃_ij(ik) of one entry.
     pub fn evaluate_entry(&self, i: usize, j: usize, k: f64) -> Complex64 {
         let polynomial = problem::evaluate(k, self.lags_of(j), &self.coefficients[i][j]);

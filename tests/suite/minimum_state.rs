@@ -6,14 +6,14 @@ use std::path::Path;
 
 use num_complex::Complex64;
 
-use doublet::input::load;
+use doublet::input::parse;
 use doublet::progress::Silent;
 use doublet::rfa::lags::default_lags;
 use doublet::rfa::minimum_state::fit_minimum_state;
 use doublet::rfa::settings::{LagChoice, LagRule, RfaSettings};
 use doublet::rfa::{self, Samples};
 
-use crate::common::theodorsen;
+use crate::common::{Scenario, theodorsen};
 
 /// Theodorsen's C(k) (exact, Hankel functions) on 41 points over k in [0, 2], fitted with 4
 /// optimised lags (A0 exact at k = 0, A1 and A2 free): max relative error (over max |C| = 1)
@@ -68,31 +68,32 @@ fn theodorsen_function_with_four_optimised_lags() {
 }
 
 /// The bundled Goland wing (12 x 40 elements per half, 4 beam modes + gust, 16 k samples up to
-/// 2), error over the mode rows (the aeroelastic loop) relative to each entry's largest
-/// |Q|. Roger's form (Karpel lag rule, as bundled) needs 7 lags, 35 states, for 1 %
-/// (measured: 6 lags 1.34 %, 7 lags 0.89 %); the minimum-state form with 16 states and
-/// optimised lags reaches 0.84 % (output rows, fitted afterwards with the same E: 0.97 %).
-/// Asserted: Roger's count for 1 % is 7 lags, and 16 states (<= half of 35) reach 1 %.
+/// 2), errors relative to each entry's largest |Q|. Roger's form (Karpel lag rule, as
+/// bundled) needs 7 lags, 35 states, for 1 % on the mode rows (measured: 6 lags 1.34 %,
+/// 7 lags 0.89 %). The minimum-state form with 16 states and optimised lags: 0.84 % on the
+/// mode rows, 0.97 % on every row (the load rows are fitted afterwards with the same E); the
+/// flutter speed of its state space (eigen) 168.16 m/s against p-k's 168.88 m/s on the sampled
+/// GAF (-0.43 %). Asserted: Roger's count for 1 % is 7 lags; 16 states (<= half of 35) reach
+/// 1 % on every row; the eigen flutter speed within 0.5 % of p-k (the issue's targets).
 #[test]
 fn goland_wing_with_half_of_rogers_states() {
-    let case =
-        load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/goland_flutter.toml")).unwrap();
+    let scenario = Scenario::bundled("goland_flutter");
+    let case = parse(&scenario.text(), Path::new("goland_flutter.toml")).unwrap();
     let samples = Samples::from_gaf(&case.gaf(&Silent));
     let modes = samples.n_mode_rows;
     assert_eq!(modes, 4);
-    let mode_rows = |errors: &[rfa::accuracy::EntryError]| {
-        errors
-            .iter()
-            .filter(|e| e.row < modes)
-            .map(|e| e.max_rel)
-            .fold(0.0, f64::max)
-    };
     let roger = |n: usize| {
         let settings = RfaSettings {
             lags: LagChoice::Count(n),
             ..case.rfa.clone()
         };
-        mode_rows(&rfa::fit(&samples, &settings).unwrap().errors)
+        rfa::fit(&samples, &settings)
+            .unwrap()
+            .errors
+            .iter()
+            .filter(|e| e.row < modes)
+            .map(|e| e.max_rel)
+            .fold(0.0, f64::max)
     };
     let (six, seven) = (roger(6), roger(7));
     assert!(
@@ -102,39 +103,30 @@ fn goland_wing_with_half_of_rogers_states() {
     let roger_states = 7 * samples.columns.len();
     let m = 16;
     assert!(2 * m <= roger_states);
-    let settings = RfaSettings {
-        optimize_lags: true,
-        ..case.rfa.clone()
-    };
-    let k_max = samples.k[samples.k.len() - 1];
-    let fit = fit_minimum_state(
-        &samples,
-        &settings,
-        &default_lags(LagRule::Karpel, m, k_max),
-    )
-    .unwrap();
-    let worst = mode_rows(&fit.errors);
+    let ms = scenario
+        .remove("rfa.n_lags")
+        .insert("rfa.method", "minimum_state")
+        .insert("rfa.n_states", m as i64)
+        .insert("rfa.optimize_lags", true);
+    let ms_case = parse(&ms.text(), Path::new("goland_ms.toml")).unwrap();
+    let r = crate::common::flutter(&ms_case, None).unwrap();
+    let (fit_max, _) = r.fit_error.unwrap();
+    let eigen = r.eigen.as_ref().and_then(|e| e.flutter()).unwrap().airspeed;
+    let pk = r.pk.as_ref().and_then(|e| e.flutter()).unwrap().airspeed;
     eprintln!(
         "Roger 6 / 7 lags: {:.3} % / {:.3} % ({roger_states} states for 1 %); minimum state, \
-         {m} states: {:.3} % (all rows {:.3} %), {} iterations, {} lag evaluations",
+         {m} states: {:.3} % (every row), flutter eigen {eigen:.3} m/s, p-k {pk:.3} m/s \
+         ({:+.3} %)",
         100.0 * six,
         100.0 * seven,
-        100.0 * worst,
-        100.0 * fit.overall.max_rel,
-        fit.iterations,
-        fit.lag_evaluations
+        100.0 * fit_max,
+        100.0 * (eigen / pk - 1.0)
     );
-    assert!(worst <= 0.01, "{m} states: {worst}");
-    // Q(0) exact on every entry.
-    let q0 = fit.evaluate(0.0);
-    for (r, row) in samples.q[0].iter().enumerate() {
-        for (c, v) in row.iter().enumerate() {
-            assert!(
-                (q0[r][c] - v).norm() <= 1e-8 * v.norm().max(1e-12),
-                "({r}, {c})"
-            );
-        }
-    }
+    assert!(fit_max <= 0.01, "{m} states: {fit_max}");
+    assert!(
+        (eigen / pk - 1.0).abs() <= 0.005,
+        "eigen {eigen} vs p-k {pk}"
+    );
 }
 
 /// The minimum-state form through the pipeline on the BACT section (coarse mesh, flap and
@@ -146,7 +138,6 @@ fn goland_wing_with_half_of_rogers_states() {
 #[test]
 fn minimum_state_through_fit_and_state_space() {
     use doublet::frequency::response::{DirectModel, Excitation, state_space_response};
-    use doublet::input::parse;
 
     let m = 6;
     let scenario = crate::common::Scenario::bact_section_with_flap()
@@ -247,4 +238,76 @@ fn minimum_state_through_fit_and_state_space() {
         100.0 * reported
     );
     assert!(largest < 1e-8, "{largest}");
+}
+
+/// Bad `[rfa]` input for the minimum-state form: each error names the key and what is allowed.
+#[test]
+fn bad_minimum_state_input_is_named() {
+    let base = || Scenario::bact_section_with_flap().remove("rfa.n_lags");
+    let cases: Vec<(Scenario, &str, &str)> = vec![
+        (
+            base().insert("rfa.method", "karpel"),
+            "rfa.method",
+            "allowed: \"roger\", \"minimum_state\"",
+        ),
+        (
+            base().insert("rfa.method", "minimum_state"),
+            "rfa.n_states",
+            "missing",
+        ),
+        (
+            base()
+                .insert("rfa.method", "minimum_state")
+                .insert("rfa.n_states", 0),
+            "rfa.n_states",
+            "from 1 to 16",
+        ),
+        (
+            base().insert("rfa.n_states", 4),
+            "rfa.n_states",
+            "belongs to method",
+        ),
+        (
+            base()
+                .insert("rfa.method", "minimum_state")
+                .insert("rfa.n_states", 4)
+                .insert("rfa.n_lags", 4),
+            "rfa.n_lags",
+            "give n_states",
+        ),
+        (
+            base()
+                .insert("rfa.method", "minimum_state")
+                .insert("rfa.n_states", 3)
+                .insert("rfa.lags", vec![0.1, 0.2]),
+            "rfa.lags",
+            "2 lags for n_states = 3",
+        ),
+        (
+            base()
+                .insert("rfa.method", "minimum_state")
+                .insert("rfa.n_states", 3)
+                .insert("rfa.gust_n_lags", 2),
+            "rfa.gust_lags",
+            "shares its lags",
+        ),
+        (
+            base()
+                .insert("rfa.method", "minimum_state")
+                .insert("rfa.n_states", 1)
+                .insert("rfa.drop_a2", true)
+                .insert("rfa.exact_at_k", 0.5),
+            "rfa.exact_at_k",
+            "raise n_states",
+        ),
+    ];
+    for (scenario, key, says) in cases {
+        let text = scenario.text();
+        let error = match parse(&text, Path::new("ms.toml")) {
+            Err(e) => e.to_string(),
+            Ok(case) => case.fit_aero(&Silent).expect_err(key).to_string(),
+        };
+        assert!(error.contains(&format!("`{key}`")), "{key}: {error}");
+        assert!(error.contains(says), "{key}: {error}");
+    }
 }

@@ -98,7 +98,7 @@ impl Export {
             var("state_units", units(&m.states)),
             var("input_units", units(&m.inputs)),
             var("output_units", units(&m.outputs)),
-            var("lags", Data::Vector(self.fit.lags.clone())),
+            var("lags", Data::Vector(self.fit.state_lags().to_vec())),
             var(
                 "gust_lags",
                 Data::Vector(self.fit.gust_lags.clone().unwrap_or_default()),
