@@ -214,9 +214,7 @@ impl Case {
             error: Box::new(error),
         };
         let mut fit = rfa::fit(&Samples::from_gaf(table), &self.rfa).map_err(failed)?;
-        // The element pressures use Roger's lags (the minimum-state form has no per-element
-        // pressure fit yet: its run logs hold no wing).
-        if self.run.as_ref().is_some_and(|s| s.log.wing) && fit.minimum_state.is_none() {
+        if self.run.as_ref().is_some_and(|s| s.log.wing) {
             let mut by_k: Vec<_> = table.samples.iter().collect();
             by_k.sort_by(|a, b| a.k.total_cmp(&b.k));
             let pressure: Vec<_> = by_k.iter().map(|s| s.pressure.clone()).collect();

@@ -324,6 +324,77 @@ pub fn fit_minimum_state(
     Ok(with_errors(result, &data))
 }
 
+/// `[element][column]` A0, A1, A2 and D (elements x m) of the element pressures.
+pub type ElementPressures = (Vec<Vec<[f64; 3]>>, DMatrix<f64>);
+
+/// Every element's Δp/q, `pressure[k][column][element]` at the samples' k, in the
+/// minimum-state form with the fit's lags and E: per element one D step (its A on every
+/// column and its row of D), entries weighted equally (Δp/q has no per-element scale to
+/// normalise by) with the fit's k weights and constraints. Returns `[element][column]` A0, A1,
+/// A2 and D (elements x m).
+pub fn fit_element_pressures(
+    ms: &MinimumState,
+    samples: &Samples,
+    settings: &RfaSettings,
+    pressure: &[Vec<Vec<Complex64>>],
+) -> Result<ElementPressures, RfaError> {
+    let n_columns = samples.columns.len();
+    let n_elements = pressure.first().and_then(|p| p.first()).map_or(0, Vec::len);
+    let elements = Samples {
+        k: samples.k.clone(),
+        rows: (0..n_elements)
+            .map(super::pressure::pressure_output)
+            .collect(),
+        columns: samples.columns.clone(),
+        gust: samples.gust.clone(),
+        n_mode_rows: 0,
+        q: pressure
+            .iter()
+            .map(|p| {
+                (0..n_elements)
+                    .map(|e| (0..n_columns).map(|c| p[c][e]).collect())
+                    .collect()
+            })
+            .collect(),
+        warnings: Vec::new(),
+    };
+    let data = Data {
+        samples: &elements,
+        settings,
+        weights: vec![vec![1.0; n_columns]; n_elements],
+        scales: vec![vec![1.0; n_columns]; n_elements],
+        n_poly: if settings.drop_a2 { 2 } else { 3 },
+    };
+    let m = ms.n_states();
+    let partial = Partial {
+        lags: ms.lags.clone(),
+        d: DMatrix::zeros(n_elements, m),
+        e: ms.e.clone(),
+        terms: vec![vec![[0.0; 3]; n_columns]; n_elements],
+    };
+    let solved: Vec<(Vec<[f64; 3]>, Vec<f64>)> = (0..n_elements)
+        .into_par_iter()
+        .map(|e| d_step(&data, &partial, e))
+        .collect::<Result<_, _>>()
+        .map_err(|failure| RfaError::Solver {
+            row: "pressure".into(),
+            column: "(all)".into(),
+            k_min: samples.k[0],
+            k_max: samples.k[samples.k.len() - 1],
+            lags: ms.lags.clone(),
+            reason: failure.to_string(),
+        })?;
+    let mut d = DMatrix::zeros(n_elements, m);
+    let mut terms = Vec::with_capacity(n_elements);
+    for (e, (t, row)) in solved.into_iter().enumerate() {
+        terms.push(t);
+        for (j, v) in row.into_iter().enumerate() {
+            d[(e, j)] = v;
+        }
+    }
+    Ok((terms, d))
+}
+
 /// Every entry's error against the samples, and their summary.
 fn with_errors(mut fit: MinimumState, data: &Data) -> MinimumState {
     let s = data.samples;

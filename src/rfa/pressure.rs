@@ -8,7 +8,10 @@
 //! solving for unit data (the real and imaginary part at each k, Clarabel as for the GAF),
 //! then applied to every element. Linearity makes the fit of a GAF row the weighted sum of
 //! the element fits, `A_row = Σ_e weights[e] P_e`, to the solver's tolerance: the recovered
-//! pressures integrate to the loads of the state space.
+//! pressures integrate to the loads of the state space. Under the minimum-state form each
+//! element gets one D step with the fit's lags and E instead
+//! ([`super::minimum_state::fit_element_pressures`]; they then integrate to the loads to
+//! within the fit's error only, the GAF rows being weighted by entry).
 
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -24,6 +27,9 @@ pub struct PressureFit {
     pub coefficients: Vec<Vec<Vec<f64>>>,
     /// The fitted samples, `[k][element][column]` (k as in the fit's samples).
     pub samples: Vec<Vec<Vec<Complex64>>>,
+    /// Under the minimum-state form, every element's row of D (`coefficients` then hold P0,
+    /// P1, P2 only).
+    pub minimum_state_d: Option<nalgebra::DMatrix<f64>>,
 }
 
 impl PressureFit {
@@ -69,6 +75,18 @@ fn solution_map(fit: &Fit, lags: &[f64]) -> Result<Vec<(usize, bool, Vec<f64>)>,
 /// Fits `pressure[k][column][element]` (the GAF table's Δp/q, k in the order of the fit's
 /// samples) with the fit's lags and settings.
 pub fn fit_pressures(fit: &Fit, pressure: &[Vec<Vec<Complex64>>]) -> Result<PressureFit, RfaError> {
+    if let Some(ms) = &fit.minimum_state {
+        let (terms, d) =
+            super::minimum_state::fit_element_pressures(ms, &fit.samples, &fit.settings, pressure)?;
+        return Ok(PressureFit {
+            coefficients: terms
+                .iter()
+                .map(|row| row.iter().map(|t| t.to_vec()).collect())
+                .collect(),
+            samples: element_samples(pressure),
+            minimum_state_d: Some(d),
+        });
+    }
     let n_columns = fit.samples.columns.len();
     let n_elements = pressure.first().and_then(|p| p.first()).map_or(0, Vec::len);
     let motion = solution_map(fit, &fit.lags)?;
@@ -98,18 +116,24 @@ pub fn fit_pressures(fit: &Fit, pressure: &[Vec<Vec<Complex64>>]) -> Result<Pres
                 .collect()
         })
         .collect();
-    let samples = pressure
+    Ok(PressureFit {
+        coefficients,
+        samples: element_samples(pressure),
+        minimum_state_d: None,
+    })
+}
+
+/// `pressure[k][column][element]` as `[k][element][column]`.
+fn element_samples(pressure: &[Vec<Vec<Complex64>>]) -> Vec<Vec<Vec<Complex64>>> {
+    let n_elements = pressure.first().and_then(|p| p.first()).map_or(0, Vec::len);
+    pressure
         .iter()
         .map(|p| {
             (0..n_elements)
-                .map(|e| (0..n_columns).map(|c| p[c][e]).collect())
+                .map(|e| p.iter().map(|column| column[e]).collect())
                 .collect()
         })
-        .collect();
-    Ok(PressureFit {
-        coefficients,
-        samples,
-    })
+        .collect()
 }
 
 /// Name of the state-space output of element `e`'s pressure difference (Pa).
@@ -132,6 +156,13 @@ impl Fit {
             q.extend(p.samples[l].iter().cloned());
         }
         fit.coefficients.extend(p.coefficients.iter().cloned());
+        if let (Some(ms), Some(d)) = (fit.minimum_state.as_mut(), &p.minimum_state_d) {
+            let (rows, m) = (ms.d.nrows(), ms.d.ncols());
+            let mut stacked = nalgebra::DMatrix::zeros(rows + d.nrows(), m);
+            stacked.rows_mut(0, rows).copy_from(&ms.d);
+            stacked.rows_mut(rows, d.nrows()).copy_from(d);
+            ms.d = stacked;
+        }
         Some(fit)
     }
 }

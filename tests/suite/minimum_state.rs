@@ -311,3 +311,39 @@ fn bad_minimum_state_input_is_named() {
         assert!(error.contains(says), "{key}: {error}");
     }
 }
+
+/// Under the minimum-state form the element pressures (the wing's colours in the run logs)
+/// are fitted with the same lags and E (one D step per element), so the run logs hold the
+/// wing: the peak |Δp| over the elements and the 1-cos gust's time matches the Roger run's
+/// within 3 % (both fits are within 1-4 % of the DPM; measured in the output).
+#[test]
+fn minimum_state_runs_log_the_wing_pressures() {
+    use std::sync::atomic::AtomicBool;
+    let peak = |scenario: Scenario| -> f64 {
+        let case = parse(&scenario.text(), Path::new("wing.toml")).unwrap();
+        let r = case
+            .simulate(None, &Silent, &AtomicBool::new(false))
+            .unwrap();
+        let (c_p, d_p) = r.pressure_rows.as_ref().expect("pressure rows");
+        r.states
+            .iter()
+            .zip(&r.inputs)
+            .map(|(x, u)| (c_p * x + d_p * u).amax())
+            .fold(0.0, f64::max)
+    };
+    let roger = peak(Scenario::bact_section_with_flap());
+    let ms = peak(
+        Scenario::bact_section_with_flap()
+            .remove("rfa.n_lags")
+            .insert("rfa.method", "minimum_state")
+            .insert("rfa.n_states", 6),
+    );
+    eprintln!(
+        "peak |Δp|: Roger {roger:.2} Pa, minimum state {ms:.2} Pa ({:+.2} %)",
+        100.0 * (ms / roger - 1.0)
+    );
+    assert!(
+        roger > 0.0 && (ms / roger - 1.0).abs() < 0.03,
+        "{ms} vs {roger}"
+    );
+}
