@@ -136,6 +136,30 @@ pub struct Fit {
 }
 
 impl Fit {
+    /// A fit of `samples` with these coefficients and nothing else yet (no lags, errors,
+    /// warnings): the constructors below fill in the rest.
+    fn unmeasured(
+        samples: Samples,
+        settings: RfaSettings,
+        coefficients: Vec<Vec<Vec<f64>>>,
+    ) -> Fit {
+        Fit {
+            samples,
+            settings,
+            lags: Vec::new(),
+            gust_lags: None,
+            coefficients,
+            errors: Vec::new(),
+            overall: ErrorSummary::default(),
+            motion_error: None,
+            gust_error: None,
+            optimizations: Vec::new(),
+            warnings: Vec::new(),
+            pressure: None,
+            minimum_state: None,
+        }
+    }
+
     /// The lag-free form Q̃(p) = A0 + A1 p (A2 = 0) through one sample of Q at reduced
     /// frequency `k`: A0 = Re Q(ik), A1 = Im Q(ik)/k (A1 = 0 at k = 0). At p = ik it is Q(ik)
     /// itself, so a state space assembled on it ([`crate::statespace::assemble`]) and
@@ -154,26 +178,13 @@ impl Fit {
                     .collect()
             })
             .collect();
-        Fit {
-            samples: Samples {
-                k: vec![k],
-                q: vec![q.to_vec()],
-                warnings: Vec::new(),
-                ..layout.clone()
-            },
-            settings: RfaSettings::default(),
-            lags: Vec::new(),
-            gust_lags: None,
-            coefficients,
-            errors: Vec::new(),
-            overall: ErrorSummary::default(),
-            motion_error: None,
-            gust_error: None,
-            optimizations: Vec::new(),
+        let samples = Samples {
+            k: vec![k],
+            q: vec![q.to_vec()],
             warnings: Vec::new(),
-            pressure: None,
-            minimum_state: None,
-        }
+            ..layout.clone()
+        };
+        Fit::unmeasured(samples, RfaSettings::default(), coefficients)
     }
 
     /// The number of aerodynamic (lag) states the form adds to a state space.
@@ -459,19 +470,11 @@ pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
     }
     let gust_lags = settings.gust_lags.as_ref().map(|_| set_lags[1].clone());
     let mut fit = Fit {
-        samples: samples.clone(),
-        settings: settings.clone(),
         lags: set_lags.swap_remove(0),
         gust_lags,
-        coefficients,
-        errors: Vec::new(),
-        overall: ErrorSummary::default(),
-        motion_error: None,
-        gust_error: None,
         optimizations,
         warnings: samples.warnings.clone(),
-        pressure: None,
-        minimum_state: None,
+        ..Fit::unmeasured(samples.clone(), settings.clone(), coefficients)
     };
     measure(&mut fit, &scales);
     Ok(fit)
@@ -492,19 +495,9 @@ fn fit_minimum_state(samples: &Samples, settings: &RfaSettings) -> Result<Fit, R
         .map(|row| row.iter().map(|t| t.to_vec()).collect())
         .collect();
     let mut fit = Fit {
-        samples: samples.clone(),
-        settings: settings.clone(),
-        lags: Vec::new(),
-        gust_lags: None,
-        coefficients,
-        errors: Vec::new(),
-        overall: ErrorSummary::default(),
-        motion_error: None,
-        gust_error: None,
-        optimizations: Vec::new(),
         warnings: samples.warnings.clone(),
-        pressure: None,
         minimum_state: Some(ms),
+        ..Fit::unmeasured(samples.clone(), settings.clone(), coefficients)
     };
     if let Some(ms) = &fit.minimum_state
         && !ms.converged

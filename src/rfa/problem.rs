@@ -62,6 +62,23 @@ pub type ClarabelData = (
     Vec<SupportedConeT<f64>>,
 );
 
+/// Scales the `n` columns of `rows` to unit norm (a zero column keeps scale 1), `exact_rows`
+/// by the same factors, and returns the factors D (x = D x̃).
+pub fn scale_columns(n: usize, rows: &mut [Vec<f64>], exact_rows: &mut [Vec<f64>]) -> Vec<f64> {
+    let column_scale: Vec<f64> = (0..n)
+        .map(|c| {
+            let norm = rows.iter().map(|r| r[c] * r[c]).sum::<f64>().sqrt();
+            if norm > 0.0 { 1.0 / norm } else { 1.0 }
+        })
+        .collect();
+    for r in rows.iter_mut().chain(exact_rows.iter_mut()) {
+        for (v, s) in r.iter_mut().zip(&column_scale) {
+            *v *= s;
+        }
+    }
+    column_scale
+}
+
 /// min |M x - d|² subject to M_e x = d_e in the form of the module documentation:
 /// z = [x, r], residual rows M x - d - r = 0 and exact rows M_e x = d_e in one zero cone,
 /// P = I on r.
@@ -165,18 +182,7 @@ impl EntryProblem {
                 rhs.push(w * d.im);
             }
         }
-        let n = terms.len();
-        let column_scale: Vec<f64> = (0..n)
-            .map(|c| {
-                let norm = rows.iter().map(|r| r[c] * r[c]).sum::<f64>().sqrt();
-                if norm > 0.0 { 1.0 / norm } else { 1.0 }
-            })
-            .collect();
-        for r in rows.iter_mut().chain(exact_rows.iter_mut()) {
-            for (v, s) in r.iter_mut().zip(&column_scale) {
-                *v *= s;
-            }
-        }
+        let column_scale = scale_columns(terms.len(), &mut rows, &mut exact_rows);
         EntryProblem {
             terms,
             n_terms,

@@ -2,7 +2,7 @@
 
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 
-use super::problem::{EntryProblem, least_squares_data};
+use super::problem::{EntryProblem, least_squares_data, scale_columns};
 
 /// Solver options: quiet, and tighter than the defaults (1e-8) since the problem has only
 /// equality (zero-cone) rows and converges in a few iterations; the residual variables keep it
@@ -64,17 +64,7 @@ pub fn least_squares(
     exact_rhs: &[f64],
 ) -> Result<Vec<f64>, SolveFailure> {
     let nx = rows.first().or(exact_rows.first()).map_or(0, Vec::len);
-    let column_scale: Vec<f64> = (0..nx)
-        .map(|c| {
-            let norm = rows.iter().map(|r| r[c] * r[c]).sum::<f64>().sqrt();
-            if norm > 0.0 { 1.0 / norm } else { 1.0 }
-        })
-        .collect();
-    for r in rows.iter_mut().chain(exact_rows.iter_mut()) {
-        for (v, s) in r.iter_mut().zip(&column_scale) {
-            *v *= s;
-        }
-    }
+    let column_scale = scale_columns(nx, &mut rows, &mut exact_rows);
     let size = rhs
         .iter()
         .chain(exact_rhs)
