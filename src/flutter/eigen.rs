@@ -15,7 +15,7 @@ use num_complex::Complex64;
 use super::FlutterCase;
 use super::{Branch, Crossing, MethodResult, bisect, damping_of, substeps};
 use crate::rfa::Fit;
-use crate::statespace::{self, AssemblyError, Flight};
+use crate::statespace::{AssemblyError, Flight};
 
 /// The eigenvalues of A at airspeed u (1/s).
 pub fn roots_at(case: &FlutterCase, fit: &Fit, u: f64) -> Result<Vec<Complex64>, AssemblyError> {
@@ -26,15 +26,7 @@ pub fn roots_at(case: &FlutterCase, fit: &Fit, u: f64) -> Result<Vec<Complex64>,
         density: case.density,
         altitude: 0.0,
     };
-    let model = statespace::assemble(
-        &plant.structure,
-        &plant.actuators,
-        fit,
-        case.semichord,
-        &plant.scales,
-        &flight,
-        case.units,
-    )?;
+    let model = plant.state_space(fit, case.semichord, &flight, case.units)?;
     Ok(model.a.complex_eigenvalues().iter().copied().collect())
 }
 

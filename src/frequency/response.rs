@@ -19,7 +19,7 @@ use num_complex::Complex64;
 use crate::aero::gaf::GafSample;
 use crate::rfa::{Fit, Samples};
 pub use crate::statespace::PoleOnAxis;
-use crate::statespace::{self, AssemblyError, Flight, GUST_INPUTS, Plant, StateSpace};
+use crate::statespace::{AssemblyError, Flight, GUST_INPUTS, Plant, StateSpace};
 use crate::units::UnitSystem;
 
 /// What drives a frequency response.
@@ -125,15 +125,8 @@ impl<'a> DirectModel<'a> {
     /// sample `[row][column]` there; its response at ω = kU/b is the direct answer.
     pub fn at(&self, k: f64, q: &[Vec<Complex64>]) -> Result<StateSpace, AssemblyError> {
         let fit = Fit::through_sample(&self.layout, k, q);
-        statespace::assemble(
-            &self.plant.structure,
-            &self.plant.actuators,
-            &fit,
-            self.semichord,
-            &self.plant.scales,
-            &self.flight,
-            self.units,
-        )
+        self.plant
+            .state_space(&fit, self.semichord, &self.flight, self.units)
     }
 
     /// The outputs of the model (names and units), from a zero sample: no DPM solve.

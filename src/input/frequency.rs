@@ -4,7 +4,7 @@
 use crate::frequency::response::GUST_EXCITATION;
 use crate::frequency::settings::{MAX_FREQUENCIES, ResponseSettings, TurbulenceSettings};
 use crate::frequency::turbulence::{SpectrumModel, reference_turbulence_intensity};
-use crate::sim::gust::{alleviation_factor_at, check_alleviation_inputs};
+use crate::sim::gust::alleviation_from_keys;
 use crate::sim::turbulence::DEFAULT_VON_KARMAN_SCALE;
 use crate::statespace::{Actuator, Flight, Plant, command_input};
 
@@ -291,28 +291,15 @@ impl Validator<'_> {
             t.max_zero_fuel_weight,
             t.max_operating_altitude,
         ];
-        match (t.alleviation_factor, weights) {
-            (Some(_), w) if w.iter().any(Option::is_some) => Err(self.error(
-                "turbulence.alleviation_factor",
-                "give either `alleviation_factor` or the four keys max_landing_weight, \
-                 max_takeoff_weight, max_zero_fuel_weight, max_operating_altitude, not both",
-            )),
-            (Some(f), _) if f > 0.0 && f <= 1.0 => Ok(f),
-            (Some(f), _) => Err(self.error(
-                "turbulence.alleviation_factor",
-                format!("{f} must lie in (0, 1]"),
-            )),
-            (None, [Some(mlw), Some(mtow), Some(mzfw), Some(zmo)]) => {
-                check_alleviation_inputs(mlw, mtow, mzfw, zmo)
-                    .map_err(|m| self.error("turbulence", m))?;
-                Ok(alleviation_factor_at(altitude_m, mlw, mtow, mzfw, zmo))
-            }
-            (None, _) => Err(self.error(
-                "turbulence.alleviation_factor",
-                "missing: the design increment U_σ Ā needs F_g: give `alleviation_factor` (F_g \
-                 at the altitude, 0 < F_g <= 1) or all of max_landing_weight, \
-                 max_takeoff_weight, max_zero_fuel_weight, max_operating_altitude (m)",
-            )),
-        }
+        alleviation_from_keys(
+            t.alleviation_factor,
+            weights,
+            altitude_m,
+            "missing: the design increment U_σ Ā needs F_g",
+        )
+        .map_err(|e| {
+            let e = e.under("turbulence");
+            self.error(e.key, e.message)
+        })
     }
 }

@@ -16,8 +16,8 @@ use crate::frequency::response::{
 use crate::frequency::settings::TurbulenceSettings;
 use crate::frequency::turbulence::{SpectralMoments, Spectrum, breaks, integrands, moments};
 use crate::progress::Progress;
-use crate::rfa::{self, Fit, Samples};
-use crate::statespace::{self, Flight, Plant, Signal, StateSpace};
+use crate::rfa::{Fit, Samples};
+use crate::statespace::{Flight, Plant, Signal, StateSpace};
 
 use super::{Case, PipelineError};
 
@@ -124,7 +124,6 @@ struct Routes<'a> {
     table: GafTable,
     /// Indices into the model's outputs.
     outputs: Vec<usize>,
-    warnings: Vec<String>,
 }
 
 impl Case {
@@ -156,42 +155,24 @@ impl Case {
         names: Option<&[String]>,
         progress: &dyn Progress,
     ) -> Result<Routes<'a>, PipelineError> {
-        let model_error = |e: statespace::AssemblyError| PipelineError::Model {
-            file: self.file.clone(),
-            error: e.into(),
-        };
         let layout = Samples::layout_only(&GafLayout::new(&self.model));
         let direct = DirectModel::new(plant, self.semichord, flight, self.units, &layout);
-        let signals = direct.outputs().map_err(model_error)?.outputs;
+        let signals = direct.outputs().map_err(|e| self.model_error(e))?.outputs;
         let outputs = select_outputs(&signals, names)
             .map_err(|(i, message)| self.missing(&format!("{key}[{i}]"), message))?;
-        // Roger's fit as `doublet run` makes it (without the element pressures of the wing
-        // log, which the frequency domain does not use).
+        // The fit `doublet run` makes (without the element pressures of the wing log, which
+        // the frequency domain does not use).
         let table = self.gaf(progress);
-        let fit = rfa::fit(&Samples::from_gaf(&table), &self.rfa).map_err(|error| {
-            PipelineError::Fit {
-                file: self.file.clone(),
-                error: Box::new(error),
-            }
-        })?;
-        let model = statespace::assemble(
-            &plant.structure,
-            &plant.actuators,
-            &fit,
-            self.semichord,
-            &plant.scales,
-            &flight,
-            self.units,
-        )
-        .map_err(model_error)?;
-        let warnings = fit.warnings.clone();
+        let fit = self.fit_gaf(&table)?;
+        let model = plant
+            .state_space(&fit, self.semichord, &flight, self.units)
+            .map_err(|e| self.model_error(e))?;
         Ok(Routes {
             direct,
             model,
             fit,
             table,
             outputs,
-            warnings,
         })
     }
 
@@ -266,7 +247,7 @@ impl Case {
                 });
             }
         }
-        let mut warnings = routes.warnings.clone();
+        let mut warnings = routes.fit.warnings.clone();
         warnings.extend(solver.warnings(&routes.fit));
         dedup(&mut warnings);
         Ok(FrequencyResponse {
@@ -372,16 +353,18 @@ impl Case {
                 }
             })
             .collect();
-        let mut warnings = routes.warnings.clone();
+        let mut warnings = routes.fit.warnings.clone();
         warnings.extend(solver.warnings(&routes.fit));
-        for (route, r) in [("direct", &direct), ("state-space", &state_space)] {
-            if !r.report().converged {
+        let (direct_quadrature, state_space_quadrature) = (direct.report(), state_space.report());
+        for (route, q) in [
+            ("direct", direct_quadrature),
+            ("state-space", state_space_quadrature),
+        ] {
+            if !q.converged {
                 warnings.push(format!(
                     "the {route} turbulence integrals did not reach the relative tolerance {} \
                      within {} evaluations (largest relative error estimate {:.2e})",
-                    settings.tolerance,
-                    r.report().evaluations,
-                    r.report().max_relative_error
+                    settings.tolerance, q.evaluations, q.max_relative_error
                 ));
             }
         }
@@ -390,8 +373,8 @@ impl Case {
             settings: settings.clone(),
             design_intensity,
             outputs,
-            direct_quadrature: direct.report(),
-            state_space_quadrature: state_space.report(),
+            direct_quadrature,
+            state_space_quadrature,
             direct_spectra: direct.spectra(),
             state_space_spectra: state_space.spectra(),
             fit: routes.fit,

@@ -32,7 +32,7 @@ use crate::sim::gust::Gust;
 use crate::sim::gust_filter::with_turbulence;
 use crate::sim::turbulence::{dryden_filter, von_karman_filter};
 use crate::statespace::feedback::GainFile;
-use crate::statespace::{self, Flight, Plant, StateSpace};
+use crate::statespace::{Flight, Plant, StateSpace};
 use crate::units::UnitSystem;
 
 /// Default wing frames per simulated second: smooth replay of motions up to ~10 Hz.
@@ -213,7 +213,7 @@ impl Case {
             file: self.file.clone(),
             error: Box::new(error),
         };
-        let mut fit = rfa::fit(&Samples::from_gaf(table), &self.rfa).map_err(failed)?;
+        let mut fit = self.fit_gaf(table)?;
         if self.run.as_ref().is_some_and(|s| s.log.wing) {
             let mut by_k: Vec<_> = table.samples.iter().collect();
             by_k.sort_by(|a, b| a.k.total_cmp(&b.k));
@@ -222,6 +222,14 @@ impl Case {
             fit.pressure = Some(pressures);
         }
         Ok(fit)
+    }
+
+    /// The `[rfa]` fit of the GAF table alone (no element pressures).
+    pub fn fit_gaf(&self, table: &GafTable) -> Result<rfa::Fit, PipelineError> {
+        rfa::fit(&Samples::from_gaf(table), &self.rfa).map_err(|error| PipelineError::Fit {
+            file: self.file.clone(),
+            error: Box::new(error),
+        })
     }
 
     /// Stages 1 and 2: what depends on the aerodynamic model (mesh, modes, Mach) only, not on
@@ -239,16 +247,9 @@ impl Case {
             file: self.file.clone(),
             error,
         };
-        let model = statespace::assemble(
-            &plant.structure,
-            &plant.actuators,
-            fit,
-            self.semichord,
-            &plant.scales,
-            &setup.flight,
-            self.units,
-        )
-        .map_err(|e| model_error(e.into()))?;
+        let model = plant
+            .state_space(fit, self.semichord, &setup.flight, self.units)
+            .map_err(|e| model_error(e.into()))?;
         let u = setup.flight.airspeed;
         let filter = match setup.gust {
             Some(Gust::Dryden {

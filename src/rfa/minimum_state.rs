@@ -30,10 +30,10 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use super::accuracy::{EntryError, ErrorSummary, entry_error, entry_scales, summarize};
+use super::accuracy::entry_scales;
 use super::lags::{SEARCH_BOUNDS, optimize};
 use super::problem::EntryProblem;
-use super::settings::{RfaSettings, SettingsError, Weighting};
+use super::settings::{RfaSettings, SettingsError};
 use super::solve::{SolveFailure, least_squares};
 use super::{RfaError, Samples};
 
@@ -64,8 +64,6 @@ pub struct MinimumState {
     pub objective: f64,
     /// Evaluations of the lag search (0 without it).
     pub lag_evaluations: usize,
-    pub errors: Vec<EntryError>,
-    pub overall: ErrorSummary,
 }
 
 impl MinimumState {
@@ -229,24 +227,7 @@ pub fn fit_minimum_state(
     super::check_samples(samples)?;
     check(samples, settings, lags.len())?;
     let scales = entry_scales(&samples.q);
-    let weights = (0..samples.rows.len())
-        .map(|r| {
-            (0..samples.columns.len())
-                .map(|c| {
-                    let user: f64 = settings
-                        .entry_weights
-                        .iter()
-                        .filter(|e| e.row == samples.rows[r] && e.column == samples.columns[c])
-                        .map(|e| e.weight)
-                        .product();
-                    match settings.weighting {
-                        Weighting::Relative => user / scales[r][c],
-                        Weighting::Absolute => user,
-                    }
-                })
-                .collect()
-        })
-        .collect();
+    let weights = super::entry_weights(samples, settings, &scales);
     let data = Data {
         samples,
         settings,
@@ -309,7 +290,7 @@ pub fn fit_minimum_state(
             fit.d[(r, j)] = v;
         }
     }
-    let result = MinimumState {
+    Ok(MinimumState {
         lags: fit.lags,
         d: fit.d,
         e: fit.e,
@@ -318,10 +299,7 @@ pub fn fit_minimum_state(
         converged,
         objective,
         lag_evaluations,
-        errors: Vec::new(),
-        overall: ErrorSummary::default(),
-    };
-    Ok(with_errors(result, &data))
+    })
 }
 
 /// `[element][column]` A0, A1, A2 and D (elements x m) of the element pressures.
@@ -393,31 +371,6 @@ pub fn fit_element_pressures(
         }
     }
     Ok((terms, d))
-}
-
-/// Every entry's error against the samples, and their summary.
-fn with_errors(mut fit: MinimumState, data: &Data) -> MinimumState {
-    let s = data.samples;
-    let values: Vec<Vec<Vec<Complex64>>> = s.k.iter().map(|&k| fit.evaluate(k)).collect();
-    let mut errors = Vec::new();
-    for r in 0..s.rows.len() {
-        for c in 0..s.columns.len() {
-            let at = |k: f64| {
-                let l = s.k.iter().position(|x| *x == k).unwrap_or(0);
-                values[l][r][c]
-            };
-            errors.push(entry_error(
-                (r, c),
-                &s.k,
-                &s.entry(r, c),
-                data.scales[r][c],
-                at,
-            ));
-        }
-    }
-    fit.overall = summarize(&errors);
-    fit.errors = errors;
-    fit
 }
 
 /// Roger's fit with the same lags on the fitted rows; each lag's coefficient matrix replaced
@@ -633,8 +586,6 @@ mod tests {
             converged: true,
             objective: 0.0,
             lag_evaluations: 0,
-            errors: Vec::new(),
-            overall: ErrorSummary::default(),
         };
         let samples = Samples {
             k: ks.to_vec(),
@@ -656,10 +607,20 @@ mod tests {
     fn a_known_minimum_state_model_is_recovered() {
         let (samples, truth) = synthetic(&KS);
         let fit = fit_minimum_state(&samples, &RfaSettings::default(), &truth.lags).unwrap();
+        // The largest error on the samples over each entry's scale (as `rfa::fit` reports it).
+        let scales = entry_scales(&samples.q);
+        let mut max_rel = 0.0f64;
+        for (&k, q) in samples.k.iter().zip(&samples.q) {
+            let fitted = fit.evaluate(k);
+            for r in 0..3 {
+                for c in 0..3 {
+                    max_rel = max_rel.max((fitted[r][c] - q[r][c]).norm() / scales[r][c]);
+                }
+            }
+        }
         assert!(
-            fit.overall.max_rel < 1e-8,
-            "{:?} after {} iterations",
-            fit.overall,
+            max_rel < 1e-8,
+            "{max_rel:e} after {} iterations",
             fit.iterations
         );
         // Off the samples too.

@@ -377,24 +377,7 @@ pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
     }
     let k_max = samples.k[samples.k.len() - 1];
     let scales = entry_scales(&samples.q);
-    let entry_weights: Vec<Vec<f64>> = (0..samples.rows.len())
-        .map(|i| {
-            (0..samples.columns.len())
-                .map(|j| {
-                    let user: f64 = settings
-                        .entry_weights
-                        .iter()
-                        .filter(|e| e.row == samples.rows[i] && e.column == samples.columns[j])
-                        .map(|e| e.weight)
-                        .product();
-                    match settings.weighting {
-                        Weighting::Relative => user / scales[i][j],
-                        Weighting::Absolute => user,
-                    }
-                })
-                .collect()
-        })
-        .collect();
+    let entry_weights = entry_weights(samples, settings, &scales);
     let context = SetContext {
         samples,
         settings,
@@ -478,6 +461,33 @@ pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
     };
     measure(&mut fit, &scales);
     Ok(fit)
+}
+
+/// Each entry's weight in the objective: the user's `[[rfa.entry_weight]]` product, over the
+/// entry's scale under relative weighting.
+pub fn entry_weights(
+    samples: &Samples,
+    settings: &RfaSettings,
+    scales: &[Vec<f64>],
+) -> Vec<Vec<f64>> {
+    (0..samples.rows.len())
+        .map(|i| {
+            (0..samples.columns.len())
+                .map(|j| {
+                    let user: f64 = settings
+                        .entry_weights
+                        .iter()
+                        .filter(|e| e.row == samples.rows[i] && e.column == samples.columns[j])
+                        .map(|e| e.weight)
+                        .product();
+                    match settings.weighting {
+                        Weighting::Relative => user / scales[i][j],
+                        Weighting::Absolute => user,
+                    }
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The minimum-state fit as a [`Fit`]: A0, A1, A2 in `coefficients`, the lag part in

@@ -251,6 +251,42 @@ pub fn check_alleviation_inputs(
     Ok(())
 }
 
+/// F_g at `altitude_m` from the keys that give it: `alleviation_factor` itself (in (0, 1]), or
+/// the four keys max_landing_weight, max_takeoff_weight, max_zero_fuel_weight and
+/// max_operating_altitude (m) through [`alleviation_factor_at`]; not both. `missing` begins
+/// the message when neither is given (why F_g is needed). Keys are relative to the table.
+pub fn alleviation_from_keys(
+    alleviation_factor: Option<f64>,
+    weights: [Option<f64>; 4],
+    altitude_m: f64,
+    missing: &str,
+) -> Result<f64, KeyError> {
+    match (alleviation_factor, weights) {
+        (Some(_), w) if w.iter().any(Option::is_some) => Err(KeyError::new(
+            "alleviation_factor",
+            "give either `alleviation_factor` or the four keys max_landing_weight, \
+             max_takeoff_weight, max_zero_fuel_weight, max_operating_altitude, not both",
+        )),
+        (Some(f), _) if f > 0.0 && f <= 1.0 => Ok(f),
+        (Some(f), _) => Err(KeyError::new(
+            "alleviation_factor",
+            format!("{f} must lie in (0, 1]"),
+        )),
+        (None, [Some(mlw), Some(mtow), Some(mzfw), Some(zmo)]) => {
+            check_alleviation_inputs(mlw, mtow, mzfw, zmo).map_err(|m| KeyError::new("", m))?;
+            Ok(alleviation_factor_at(altitude_m, mlw, mtow, mzfw, zmo))
+        }
+        (None, _) => Err(KeyError::new(
+            "alleviation_factor",
+            format!(
+                "{missing}: give `alleviation_factor` (F_g at the altitude, 0 < F_g <= 1) or all \
+                 of max_landing_weight, max_takeoff_weight, max_zero_fuel_weight, \
+                 max_operating_altitude (m)"
+            ),
+        )),
+    }
+}
+
 /// Density ratio ρ/ρ0 of the International Standard Atmosphere (ICAO Doc 7488; US Standard
 /// Atmosphere 1976) at geopotential altitude `altitude_m`: troposphere (lapse 6.5 K/km) to
 /// 11 000 m, isothermal 216.65 K layer above (valid to 20 000 m; used unchanged beyond).
@@ -521,30 +557,12 @@ impl GustInput {
             self.max_zero_fuel_weight,
             self.max_operating_altitude,
         ];
-        match (self.alleviation_factor, weights) {
-            (Some(_), w) if w.iter().any(Option::is_some) => Err(KeyError::new(
-                "alleviation_factor",
-                "give either `alleviation_factor` or the four keys max_landing_weight, \
-                 max_takeoff_weight, max_zero_fuel_weight, max_operating_altitude, not both"
-                    .to_string(),
-            )),
-            (Some(f), _) if f > 0.0 && f <= 1.0 => Ok(f),
-            (Some(f), _) => Err(KeyError::new(
-                "alleviation_factor",
-                format!("{f} must lie in (0, 1]"),
-            )),
-            (None, [Some(mlw), Some(mtow), Some(mzfw), Some(zmo)]) => {
-                check_alleviation_inputs(mlw, mtow, mzfw, zmo).map_err(|m| KeyError::new("", m))?;
-                Ok(alleviation_factor_at(altitude, mlw, mtow, mzfw, zmo))
-            }
-            (None, _) => Err(KeyError::new(
-                "alleviation_factor",
-                "required when `amplitude` is omitted: give `alleviation_factor` (F_g at the \
-                 altitude, 0 < F_g <= 1) or all of max_landing_weight, max_takeoff_weight, \
-                 max_zero_fuel_weight, max_operating_altitude (m)"
-                    .to_string(),
-            )),
-        }
+        alleviation_from_keys(
+            self.alleviation_factor,
+            weights,
+            altitude,
+            "required when `amplitude` is omitted",
+        )
     }
 
     fn sharp(&self) -> Result<Gust, KeyError> {

@@ -122,6 +122,27 @@ pub struct Plant {
     pub actuators: Vec<Actuator>,
 }
 
+impl Plant {
+    /// The state space of this plant with the fit `fit` at `flight` ([`assemble`]).
+    pub fn state_space(
+        &self,
+        fit: &Fit,
+        semichord: f64,
+        flight: &Flight,
+        units: UnitSystem,
+    ) -> Result<StateSpace, AssemblyError> {
+        assemble(
+            &self.structure,
+            &self.actuators,
+            fit,
+            semichord,
+            &self.scales,
+            flight,
+            units,
+        )
+    }
+}
+
 /// Names of the gust inputs (first in the input vector).
 pub const GUST_INPUTS: [&str; 3] = ["gust.w", "gust.w_dot", "gust.w_ddot"];
 

@@ -8,9 +8,7 @@ use num_complex::Complex64;
 
 use doublet::input::parse;
 use doublet::progress::Silent;
-use doublet::rfa::lags::default_lags;
-use doublet::rfa::minimum_state::fit_minimum_state;
-use doublet::rfa::settings::{LagChoice, LagRule, RfaSettings};
+use doublet::rfa::settings::{LagChoice, LagRule, Method, RfaSettings};
 use doublet::rfa::{self, Samples};
 
 use crate::common::{Scenario, theodorsen};
@@ -43,17 +41,20 @@ fn theodorsen_function_with_four_optimised_lags() {
     };
     for drop_a2 in [false, true] {
         let settings = RfaSettings {
+            method: Method::MinimumState { n_states: 4 },
+            lags: LagChoice::Count(4),
+            lag_rule: LagRule::Karpel,
             optimize_lags: true,
             drop_a2,
             ..RfaSettings::default()
         };
-        let fit =
-            fit_minimum_state(&samples, &settings, &default_lags(LagRule::Karpel, 4, 2.0)).unwrap();
+        let fit = rfa::fit(&samples, &settings).unwrap();
+        let ms = fit.minimum_state.as_ref().unwrap();
         eprintln!(
             "drop_a2 {drop_a2}: max rel {:.4} %, lags {:?} ({} evaluations)",
             100.0 * fit.overall.max_rel,
-            fit.lags,
-            fit.lag_evaluations
+            ms.lags,
+            ms.lag_evaluations
         );
         assert!(
             fit.overall.max_rel <= 0.002,

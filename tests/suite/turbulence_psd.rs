@@ -63,16 +63,9 @@ fn state_space_route_matches_the_lyapunov_variance_of_the_model_with_its_filter(
     let r = s.turbulence_response(&Silent).unwrap();
     let flight = s.flight.unwrap();
     let plant = s.plant.as_ref().unwrap();
-    let model = doublet::statespace::assemble(
-        &plant.structure,
-        &plant.actuators,
-        &r.fit,
-        s.semichord,
-        &plant.scales,
-        &flight,
-        s.units,
-    )
-    .unwrap();
+    let model = plant
+        .state_space(&r.fit, s.semichord, &flight, s.units)
+        .unwrap();
     // No w'' in the model: A2 is dropped.
     assert!(model.b.column(2).iter().all(|v| *v == 0.0));
     let series = with_turbulence(&model, &dryden_filter(1.0, 533.4, flight.airspeed)).unwrap();
@@ -241,16 +234,9 @@ fn long_run_in_turbulence_has_the_variance_and_crossings_of_the_psd() {
     let record = (run.times.len() - start) as f64 * dt;
     let flight = s.flight.unwrap();
     let plant = s.plant.as_ref().unwrap();
-    let model = doublet::statespace::assemble(
-        &plant.structure,
-        &plant.actuators,
-        &psd.fit,
-        s.semichord,
-        &plant.scales,
-        &flight,
-        s.units,
-    )
-    .unwrap();
+    let model = plant
+        .state_space(&psd.fit, s.semichord, &flight, s.units)
+        .unwrap();
     let spectrum = Spectrum {
         model: SpectrumModel::VonKarmanRational,
         scale: 30.0,
