@@ -258,6 +258,8 @@ pub struct RfaInput {
     pub k_weights: Option<Vec<f64>>,
     #[serde(default)]
     pub entry_weight: Vec<EntryWeightInput>,
+    /// Minimum state: the size penalty λ (default 1e-8; 0 turns it off).
+    pub regularization: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -40,6 +40,13 @@ impl Validator<'_> {
             Method::MinimumState { n_states } => LagChoice::Count(n_states),
             Method::Roger => defaults.lags.clone(),
         };
+        if matches!(method, Method::Roger) && r.regularization.is_some() {
+            return Err(self.error(
+                "rfa.regularization",
+                "belongs to method = \"minimum_state\" (the size penalty on its D E terms; \
+                 Roger's form has none)",
+            ));
+        }
         if matches!(method, Method::MinimumState { .. }) && r.n_lags.is_some() {
             return Err(self.error(
                 "rfa.n_lags",
@@ -100,6 +107,7 @@ impl Validator<'_> {
             weighting,
             k_weights: r.k_weights.clone(),
             entry_weights,
+            regularization: r.regularization.unwrap_or(defaults.regularization),
         };
         if settings.gust_lags.is_some()
             && !model

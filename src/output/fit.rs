@@ -86,7 +86,9 @@ pub fn fit_json(fit: &Fit, header: Map<String, Value>) -> Value {
         out.insert(
             "minimum_state".into(),
             json!({"iterations": ms.iterations, "converged": ms.converged,
-                   "objective": ms.objective, "lag_evaluations": ms.lag_evaluations}),
+                   "solver": ms.solver, "objective": ms.objective,
+                   "regularization": fit.settings.regularization,
+                   "lag_evaluations": ms.lag_evaluations}),
         );
     }
     if let (Some(lags), Some(terms)) = (&fit.gust_lags, fit.gust_terms()) {

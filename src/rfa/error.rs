@@ -24,4 +24,19 @@ pub enum RfaError {
         lags: Vec<f64>,
         reason: String,
     },
+    /// The minimum-state iterations did not settle within their budget.
+    #[error(
+        "the minimum-state fit did not settle: after {iterations} {solver} steps the objective \
+         ({objective:e}) still fell by more than {tolerance:e} of itself per step, with lags \
+         {lags:?}; close lags trade off without end: set `rfa.optimize_lags = true`, use fewer \
+         `rfa.n_states`, spread `rfa.lags`, or raise `rfa.regularization` (now {regularization:e})"
+    )]
+    Stalled {
+        solver: &'static str,
+        iterations: usize,
+        tolerance: f64,
+        objective: f64,
+        lags: Vec<f64>,
+        regularization: f64,
+    },
 }

@@ -509,16 +509,6 @@ fn fit_minimum_state(samples: &Samples, settings: &RfaSettings) -> Result<Fit, R
         minimum_state: Some(ms),
         ..Fit::unmeasured(samples.clone(), settings.clone(), coefficients)
     };
-    if let Some(ms) = &fit.minimum_state
-        && !ms.converged
-    {
-        fit.warnings.push(format!(
-            "the minimum-state iterations stopped after {} without settling to a relative \
-             change of {:e}",
-            ms.iterations,
-            minimum_state::RELATIVE_TOLERANCE
-        ));
-    }
     measure(&mut fit, &entry_scales(&samples.q));
     Ok(fit)
 }

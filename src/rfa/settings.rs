@@ -18,6 +18,9 @@ pub const MAX_LAGS: usize = 16;
 /// Relative fit error above which a warning is given (per entry and overall).
 pub const WARN_REL_ERROR: f64 = 0.02;
 
+/// The minimum-state size penalty λ by default (see [`super::minimum_state`] for why).
+pub const DEFAULT_REGULARIZATION: f64 = 1e-8;
+
 /// Two lags closer than this relative gap count as duplicates (their columns are dependent).
 pub const LAG_DUPLICATE_GAP: f64 = 1e-9;
 
@@ -122,6 +125,9 @@ pub struct RfaSettings {
     /// Weight of each k sample (same order as the sorted k list); `None`: all 1.
     pub k_weights: Option<Vec<f64>>,
     pub entry_weights: Vec<EntryWeight>,
+    /// Minimum state only: λ of the penalty λ Σ (w_rc D_rj E_jc)² on the size of each lag's
+    /// contribution ([`super::minimum_state`]); 0 turns it off.
+    pub regularization: f64,
 }
 
 impl Default for RfaSettings {
@@ -139,6 +145,7 @@ impl Default for RfaSettings {
             weighting: Weighting::Relative,
             k_weights: None,
             entry_weights: Vec::new(),
+            regularization: DEFAULT_REGULARIZATION,
         }
     }
 }
@@ -200,6 +207,16 @@ impl RfaSettings {
         names: Option<(&[String], &[String])>,
     ) -> Result<(), SettingsError> {
         self.check_k(ks)?;
+        if !(self.regularization.is_finite() && self.regularization >= 0.0) {
+            return Err(error(
+                "rfa.regularization",
+                format!(
+                    "{} is not allowed: the size penalty λ must be a finite number >= 0 (0 turns \
+                     it off; default {DEFAULT_REGULARIZATION:e})",
+                    self.regularization
+                ),
+            ));
+        }
         if let Method::MinimumState { n_states } = self.method {
             if self.gust_lags.is_some() {
                 return Err(error(

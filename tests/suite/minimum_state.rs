@@ -71,11 +71,16 @@ fn theodorsen_function_with_four_optimised_lags() {
 /// The bundled Goland wing (12 x 40 elements per half, 4 beam modes + gust, 16 k samples up to
 /// 2), errors relative to each entry's largest |Q|. Roger's form (Karpel lag rule, as
 /// bundled) needs 7 lags, 35 states, for 1 % on the mode rows (measured: 6 lags 1.34 %,
-/// 7 lags 0.89 %). The minimum-state form with 16 states and optimised lags: 0.84 % on the
-/// mode rows, 0.97 % on every row (the load rows are fitted afterwards with the same E); the
-/// flutter speed of its state space (eigen) 168.16 m/s against p-k's 168.88 m/s on the sampled
-/// GAF (-0.43 %). Asserted: Roger's count for 1 % is 7 lags; 16 states (<= half of 35) reach
-/// 1 % on every row; the eigen flutter speed within 0.5 % of p-k (the targets).
+/// 7 lags 0.89 %). The minimum-state form with 16 states and optimised lags: 0.90 % on every
+/// row (the load rows are fitted afterwards with the same E); the flutter speed of its state
+/// space (eigen) 168.63 m/s against p-k's 168.88 m/s on the sampled GAF (-0.15 %). Asserted:
+/// Roger's count for 1 % is 7 lags; 16 states (<= half of 35) reach 1 % on every row; the
+/// eigen flutter speed within 0.5 % of p-k (the targets).
+///
+/// At the 16 Karpel lags without the search, the size penalty is what makes the fit settle on
+/// moderate D: |D| 8.5 in 221 steps (default λ = 1e-8, max error 1.10 %); without it (λ = 0)
+/// D grows while the objective creeps down (|D| 2849 after 1947 steps, measured with a larger
+/// budget), so within the budget it is the "did not settle" error. Asserted: both.
 #[test]
 fn goland_wing_with_half_of_rogers_states() {
     let scenario = Scenario::bundled("goland_flutter");
@@ -101,6 +106,26 @@ fn goland_wing_with_half_of_rogers_states() {
         six > 0.01 && seven <= 0.01,
         "Roger: 6 lags {six}, 7 lags {seven}"
     );
+    let fixed_lags = |regularization: f64| {
+        let settings = RfaSettings {
+            method: Method::MinimumState { n_states: 16 },
+            lags: LagChoice::Count(16),
+            regularization,
+            ..case.rfa.clone()
+        };
+        rfa::fit(&samples, &settings)
+    };
+    let fit = fixed_lags(1e-8).unwrap();
+    let ms = fit.minimum_state.as_ref().unwrap();
+    let largest_d = ms.d.rows(0, modes).amax();
+    eprintln!(
+        "16 Karpel lags, λ = 1e-8: {} steps, |D| {largest_d:.1}, max rel {:.3} %",
+        ms.iterations,
+        100.0 * fit.overall.max_rel
+    );
+    assert!(ms.converged && ms.solver == "variable_projection" && largest_d < 20.0);
+    let stalled = fixed_lags(0.0).unwrap_err().to_string();
+    assert!(stalled.contains("did not settle"), "{stalled}");
     let roger_states = 7 * samples.columns.len();
     let m = 16;
     assert!(2 * m <= roger_states);
@@ -300,6 +325,19 @@ fn bad_minimum_state_input_is_named() {
                 .insert("rfa.exact_at_k", 0.5),
             "rfa.exact_at_k",
             "raise n_states",
+        ),
+        (
+            base()
+                .insert("rfa.method", "minimum_state")
+                .insert("rfa.n_states", 3)
+                .insert("rfa.regularization", -1e-8),
+            "rfa.regularization",
+            "finite number >= 0",
+        ),
+        (
+            base().insert("rfa.regularization", 1e-8),
+            "rfa.regularization",
+            "belongs to method = \"minimum_state\"",
         ),
     ];
     for (scenario, key, says) in cases {

@@ -18,11 +18,29 @@
 //! with the others fixed, so the objective never increases. It starts from Roger's fit with
 //! the same m lags: each lag's coefficient matrix, of rank one in the MS form, is replaced by
 //! its best rank-one approximation (SVD). D E is unchanged by D S, S⁻¹ E (S diagonal), so each
-//! row of E is scaled to unit largest magnitude after every step. The fitted rows are the mode
-//! rows (the aeroelastic loop); the output rows then get their A and D by one D step with the
-//! final E and lags (they do not feed the states). The lags are optimised, when asked, by the
-//! Nelder-Mead search of [`super::lags`] over ln β, each evaluation an alternating fit warm
-//! started from the best so far.
+//! row of E is scaled to unit largest magnitude after every step.
+//!
+//! The alternating steps converge slowly, so where the constraints fit in the polynomial
+//! terms (always, unless `exact_at_zero`, `exact_at_k` and `drop_a2` are all asked) the fit is
+//! made by variable projection instead ([`gauss_newton`]): D eliminated, E moved by
+//! Levenberg-Marquardt steps, until a step lowers the objective by less than
+//! [`RELATIVE_TOLERANCE`] of itself; a fit that does not settle within its budget is an error
+//! ([`RfaError::Stalled`]), not a result.
+//!
+//! With many states the lags crowd together, and pairs of close lags with huge opposite
+//! coefficients mimic terms the form does not have: the objective then falls forever while D
+//! grows (Goland wing, 16 Karpel lags: |D| 2849 after 1947 steps, against O(1) for the data).
+//! The objective therefore carries a size penalty λ Σ (w_rc D_rj E_jc)², λ = `regularization`
+//! (default [`super::settings::DEFAULT_REGULARIZATION`], 1e-8): a lag contribution as large as its entry costs
+//! 1e-8 of a sample's relative error squared, while the cancelling pairs cost thousands of
+//! times the misfit they buy (the same run: |D| 8.5, 221 steps, error 1.10 % against 0.90 %).
+//!
+//! The fitted rows are the mode rows (the aeroelastic loop); the output rows then get their A
+//! and D by one D step with the final E and lags (they do not feed the states). The lags are
+//! optimised, when asked, by the Nelder-Mead search of [`super::lags`] over ln β, each
+//! evaluation a fit warm started from the best so far.
+
+mod gauss_newton;
 
 use std::cell::RefCell;
 
@@ -36,12 +54,16 @@ use super::problem::EntryProblem;
 use super::settings::{RfaSettings, SettingsError};
 use super::solve::{SolveFailure, least_squares};
 use super::{RfaError, Samples};
+use gauss_newton::{Reduced, refine};
 
 /// Stop when an iteration lowers the objective by less than this fraction of it.
 pub const RELATIVE_TOLERANCE: f64 = 1e-8;
 /// Iterations of the alternating fit at the final lags.
 pub const MAX_ITERATIONS: usize = 2000;
-/// Iterations per evaluation of the lag search (warm started).
+/// Levenberg-Marquardt steps at the final lags ([`gauss_newton`]); the Goland wing's 16
+/// Karpel lags settle in 221.
+pub const NEWTON_ITERATIONS: usize = 1000;
+/// Iterations (or steps) per evaluation of the lag search (warm started).
 pub const SEARCH_ITERATIONS: usize = 40;
 /// Objective evaluations of the lag search.
 pub const SEARCH_EVALUATIONS: usize = 300;
@@ -57,10 +79,13 @@ pub struct MinimumState {
     pub e: DMatrix<f64>,
     /// `[row][column]`: A0, A1, A2.
     pub terms: Vec<Vec<[f64; 3]>>,
-    /// Alternating iterations at the final lags, and whether the objective settled.
+    /// Steps at the final lags, of `solver`, and whether the objective settled (always, in a
+    /// fit that [`fit_minimum_state`] returns).
     pub iterations: usize,
     pub converged: bool,
-    /// The weighted objective over the fitted (mode) rows.
+    /// "variable_projection" or "alternating".
+    pub solver: &'static str,
+    /// The weighted objective over the fitted (mode) rows, size penalty included.
     pub objective: f64,
     /// Evaluations of the lag search (0 without it).
     pub lag_evaluations: usize,
@@ -119,11 +144,18 @@ struct Data<'a> {
     scales: Vec<Vec<f64>>,
     /// Polynomial terms per entry: 2 with `drop_a2`, else 3.
     n_poly: usize,
+    /// √λ of the size penalty λ Σ (w_rc D_rj E_jc)² (`regularization`).
+    penalty: f64,
 }
 
 impl Data<'_> {
     fn k_weight(&self, l: usize) -> f64 {
         self.settings.k_weights.as_ref().map_or(1.0, |w| w[l])
+    }
+
+    /// √λ w_rc: the weight of the size penalty on entry (r, c)'s lag contributions.
+    fn penalty_weight(&self, r: usize, c: usize) -> f64 {
+        self.penalty * self.weights[r][c]
     }
 
     fn exact(&self, k: f64) -> bool {
@@ -132,12 +164,14 @@ impl Data<'_> {
 
     /// One step: the entries `entries` each with their own polynomial terms, sharing m
     /// unknowns s with coefficients `shared(entry, l)` (m complex values) in each entry's
-    /// model. Returns each entry's [A0, A1, A2] and s.
+    /// model, and `fixed(entry)` the other factor of each lag contribution (the fixed D row or
+    /// E column, for the size penalty). Returns each entry's [A0, A1, A2] and s.
     fn solve_block(
         &self,
         entries: &[(usize, usize)],
         m: usize,
         shared: &dyn Fn(usize, usize) -> Vec<Complex64>,
+        fixed: &dyn Fn(usize) -> Vec<f64>,
     ) -> Result<(Vec<[f64; 3]>, Vec<f64>), SolveFailure> {
         let np = self.n_poly;
         let nx = entries.len() * np + m;
@@ -174,6 +208,15 @@ impl Data<'_> {
                     rhs.push(w * value);
                 }
             }
+            if self.penalty > 0.0 {
+                let weight = self.penalty_weight(r, c);
+                for (j, factor) in fixed(i).into_iter().enumerate() {
+                    let mut v = vec![0.0; nx];
+                    v[entries.len() * np + j] = weight * factor;
+                    rows.push(v);
+                    rhs.push(0.0);
+                }
+            }
         }
         let x = least_squares(rows, &rhs, exact_rows, &exact_rhs)?;
         let terms = (0..entries.len())
@@ -203,6 +246,13 @@ impl Data<'_> {
                 }
             }
         }
+        for &r in rows {
+            for c in 0..self.samples.columns.len() {
+                for j in 0..fit.lags.len() {
+                    sum += (self.penalty_weight(r, c) * fit.d[(r, j)] * fit.e[(j, c)]).powi(2);
+                }
+            }
+        }
         sum
     }
 }
@@ -224,6 +274,16 @@ pub fn fit_minimum_state(
     settings: &RfaSettings,
     lags: &[f64],
 ) -> Result<MinimumState, RfaError> {
+    fit_within(samples, settings, lags, NEWTON_ITERATIONS)
+}
+
+/// [`fit_minimum_state`] with `budget` variable-projection steps at the final lags.
+fn fit_within(
+    samples: &Samples,
+    settings: &RfaSettings,
+    lags: &[f64],
+    budget: usize,
+) -> Result<MinimumState, RfaError> {
     super::check_samples(samples)?;
     check(samples, settings, lags.len())?;
     let scales = entry_scales(&samples.q);
@@ -234,6 +294,7 @@ pub fn fit_minimum_state(
         weights,
         scales,
         n_poly: if settings.drop_a2 { 2 } else { 3 },
+        penalty: settings.regularization.sqrt(),
     };
     let fitted: Vec<usize> = (0..samples.n_mode_rows.max(1).min(samples.rows.len())).collect();
     let failed = |failure: SolveFailure, lags: &[f64]| RfaError::Solver {
@@ -258,7 +319,21 @@ pub fn fit_minimum_state(
             |candidate| {
                 let mut fit = warm.borrow().0.clone();
                 fit.lags = candidate.to_vec();
-                match alternate(&data, &fitted, fit, SEARCH_ITERATIONS) {
+                let solved = match Reduced::new(&data, candidate) {
+                    Some(reduced) => {
+                        let r = refine(
+                            &data,
+                            &reduced,
+                            &fitted,
+                            fit,
+                            RELATIVE_TOLERANCE,
+                            SEARCH_ITERATIONS,
+                        );
+                        Ok((r.fit, r.objective, r.iterations, r.converged))
+                    }
+                    None => alternate(&data, &fitted, fit, SEARCH_ITERATIONS),
+                };
+                match solved {
                     Ok((fit, value, _, _)) => {
                         if value < warm.borrow().1 {
                             *warm.borrow_mut() = (fit, value);
@@ -275,8 +350,34 @@ pub fn fit_minimum_state(
         best = fit;
     }
     let lags = best.lags.clone();
-    let (mut fit, objective, iterations, converged) =
-        alternate(&data, &fitted, best, MAX_ITERATIONS).map_err(|f| failed(f, &lags))?;
+    let reduced = Reduced::new(&data, &lags);
+    let solver = if reduced.is_some() {
+        "variable_projection"
+    } else {
+        "alternating"
+    };
+    let (mut fit, objective, iterations, converged) = match &reduced {
+        Some(reduced) => {
+            let refined = refine(&data, reduced, &fitted, best, RELATIVE_TOLERANCE, budget);
+            (
+                refined.fit,
+                refined.objective,
+                refined.iterations,
+                refined.converged,
+            )
+        }
+        None => alternate(&data, &fitted, best, MAX_ITERATIONS).map_err(|f| failed(f, &lags))?,
+    };
+    if !converged {
+        return Err(RfaError::Stalled {
+            solver,
+            iterations,
+            tolerance: RELATIVE_TOLERANCE,
+            objective,
+            lags,
+            regularization: settings.regularization,
+        });
+    }
     // The output rows: one D step each with the final E.
     let outputs: Vec<usize> = (fitted.len()..samples.rows.len()).collect();
     let solved: Vec<(usize, Vec<[f64; 3]>, Vec<f64>)> = outputs
@@ -297,6 +398,7 @@ pub fn fit_minimum_state(
         terms: fit.terms,
         iterations,
         converged,
+        solver,
         objective,
         lag_evaluations,
     })
@@ -342,6 +444,7 @@ pub fn fit_element_pressures(
         weights: vec![vec![1.0; n_columns]; n_elements],
         scales: vec![vec![1.0; n_columns]; n_elements],
         n_poly: if settings.drop_a2 { 2 } else { 3 },
+        penalty: 0.0,
     };
     let m = ms.n_states();
     let partial = Partial {
@@ -431,10 +534,15 @@ fn e_step(
         .map(|&k| lag_terms(k, &fit.lags))
         .collect();
     let m = fit.lags.len();
-    data.solve_block(&entries, m, &|i, l| {
-        let r = entries[i].0;
-        (0..m).map(|j| g[l][j] * fit.d[(r, j)]).collect()
-    })
+    data.solve_block(
+        &entries,
+        m,
+        &|i, l| {
+            let r = entries[i].0;
+            (0..m).map(|j| g[l][j] * fit.d[(r, j)]).collect()
+        },
+        &|i| (0..m).map(|j| fit.d[(entries[i].0, j)]).collect(),
+    )
 }
 
 /// D step of row r: its A on every column and D_r:, with E fixed.
@@ -447,10 +555,15 @@ fn d_step(data: &Data, fit: &Partial, r: usize) -> Result<(Vec<[f64; 3]>, Vec<f6
         .map(|&k| lag_terms(k, &fit.lags))
         .collect();
     let m = fit.lags.len();
-    data.solve_block(&entries, m, &|i, l| {
-        let c = entries[i].1;
-        (0..m).map(|j| g[l][j] * fit.e[(j, c)]).collect()
-    })
+    data.solve_block(
+        &entries,
+        m,
+        &|i, l| {
+            let c = entries[i].1;
+            (0..m).map(|j| g[l][j] * fit.e[(j, c)]).collect()
+        },
+        &|i| (0..m).map(|j| fit.e[(j, entries[i].1)]).collect(),
+    )
 }
 
 /// Alternating E and D steps from `fit` until the objective falls by less than
@@ -463,7 +576,8 @@ fn alternate(
     max_iterations: usize,
 ) -> Result<(Partial, f64, usize, bool), SolveFailure> {
     let nc = data.samples.columns.len();
-    let mut previous = data.objective(&fit, fitted);
+    // From the first step on (the start may break `exact_at_k`: its rank-one truncation).
+    let mut previous = f64::INFINITY;
     for iteration in 1..=max_iterations {
         let columns: Vec<_> = (0..nc)
             .into_par_iter()
@@ -489,8 +603,8 @@ fn alternate(
         }
         normalise(&mut fit);
         let value = data.objective(&fit, fitted);
-        if previous - value <= RELATIVE_TOLERANCE * previous {
-            return Ok((fit, value.min(previous), iteration, true));
+        if previous.is_finite() && previous - value <= RELATIVE_TOLERANCE * previous {
+            return Ok((fit, value, iteration, true));
         }
         previous = value;
     }
@@ -584,6 +698,7 @@ mod tests {
             ],
             iterations: 0,
             converged: true,
+            solver: "variable_projection",
             objective: 0.0,
             lag_evaluations: 0,
         };
@@ -601,12 +716,22 @@ mod tests {
 
     const KS: [f64; 9] = [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.2, 2.0];
 
+    /// No size penalty: the tests that compare against exact answers.
+    fn unpenalised() -> RfaSettings {
+        RfaSettings {
+            regularization: 0.0,
+            ..RfaSettings::default()
+        }
+    }
+
     /// Data made by a known MS model are recovered, given the true lags, to 1e-8 of each
-    /// entry's size (the alternating steps converge to the exact representation).
+    /// entry's size (the iterations converge to the exact representation; no size penalty,
+    /// which would pull the fit off it).
     #[test]
     fn a_known_minimum_state_model_is_recovered() {
         let (samples, truth) = synthetic(&KS);
-        let fit = fit_minimum_state(&samples, &RfaSettings::default(), &truth.lags).unwrap();
+        let fit = fit_minimum_state(&samples, &unpenalised(), &truth.lags).unwrap();
+        assert_eq!(fit.solver, "variable_projection");
         // The largest error on the samples over each entry's scale (as `rfa::fit` reports it).
         let scales = entry_scales(&samples.q);
         let mut max_rel = 0.0f64;
@@ -647,6 +772,7 @@ mod tests {
             weights: vec![vec![1.0; 3]; 3],
             scales: vec![vec![1.0; 3]; 3],
             n_poly: 3,
+            penalty: 0.0,
         };
         let fitted = [0, 1];
         let mut fit = roger_start(&data, &fitted, &[0.1, 0.9]).unwrap();
@@ -664,6 +790,107 @@ mod tests {
             }
         }
         let _ = truth;
+    }
+
+    /// Perturbed synthetic data (no exact fit) and its `Data`, with or without the penalty.
+    fn perturbed(settings: &RfaSettings) -> (Samples, Vec<Vec<f64>>) {
+        let (mut samples, _) = synthetic(&KS);
+        for (l, q) in samples.q.iter_mut().enumerate() {
+            q[0][1] += Complex64::new(0.02 * (l as f64).sin(), 0.01 * l as f64);
+            q[1][2] -= Complex64::new(0.015 * (0.7 * l as f64).cos(), 0.0);
+        }
+        let scales = entry_scales(&samples.q);
+        let weights = super::super::entry_weights(&samples, settings, &scales);
+        (samples, weights)
+    }
+
+    /// Variable projection and the alternating steps, two different iterations, reach the
+    /// same minimum of the same objective (with and without the size penalty, and with a
+    /// second exact k folded into the polynomial terms): objectives within 1e-7 relative
+    /// (the alternating steps' stopping rule leaves that much), Q̃ within 1e-4 of the entry
+    /// scales, and the constraints exact to round-off in the projected fit.
+    #[test]
+    fn variable_projection_reaches_the_alternating_minimum() {
+        for settings in [
+            unpenalised(),
+            RfaSettings {
+                regularization: 1e-3,
+                ..RfaSettings::default()
+            },
+            RfaSettings {
+                exact_at_k: Some(0.5),
+                ..unpenalised()
+            },
+        ] {
+            let (samples, weights) = perturbed(&settings);
+            let scales = entry_scales(&samples.q);
+            let data = Data {
+                samples: &samples,
+                settings: &settings,
+                weights,
+                scales: scales.clone(),
+                n_poly: 3,
+                penalty: settings.regularization.sqrt(),
+            };
+            let fitted = [0, 1];
+            let lags = [0.1, 0.9];
+            let start = roger_start(&data, &fitted, &lags).unwrap();
+            let (als, als_value, als_iterations, settled) =
+                alternate(&data, &fitted, start.clone(), 200_000).unwrap();
+            assert!(settled, "alternating: {als_iterations} iterations");
+            let reduced = Reduced::new(&data, &lags).unwrap();
+            let vp = refine(&data, &reduced, &fitted, start, 1e-14, 500);
+            assert!(vp.converged, "{} steps", vp.iterations);
+            let relative = (vp.objective - als_value) / als_value;
+            assert!(
+                relative.abs() < 1e-7,
+                "{settings:?}: VP {:e} ({} steps) vs alternating {als_value:e} ({als_iterations})",
+                vp.objective,
+                vp.iterations
+            );
+            let model = |fit: &Partial, k: f64| {
+                MinimumState {
+                    lags: fit.lags.clone(),
+                    d: fit.d.clone(),
+                    e: fit.e.clone(),
+                    terms: fit.terms.clone(),
+                    iterations: 0,
+                    converged: true,
+                    solver: "",
+                    objective: 0.0,
+                    lag_evaluations: 0,
+                }
+                .evaluate(k)
+            };
+            for (l, &k) in KS.iter().enumerate() {
+                let (a, b) = (model(&vp.fit, k), model(&als, k));
+                for &r in &fitted {
+                    for c in 0..3 {
+                        assert!((a[r][c] - b[r][c]).norm() < 1e-4 * scales[r][c], "k {k}");
+                        if k == 0.0 || Some(k) == settings.exact_at_k {
+                            let exact = (a[r][c] - samples.q[l][r][c]).norm();
+                            assert!(exact < 1e-12 * scales[r][c], "exact at k = {k}: {exact:e}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// A fit that does not settle within its budget is an error naming the remedies.
+    #[test]
+    fn a_fit_that_does_not_settle_is_an_error() {
+        let (samples, _) = perturbed(&unpenalised());
+        let e = fit_within(&samples, &unpenalised(), &[0.1, 0.9], 2).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            text.contains("did not settle: after 2 variable_projection steps")
+                && text.contains("`rfa.optimize_lags = true`")
+                && text.contains("`rfa.regularization`"),
+            "{text}"
+        );
+        // With its budget the same fit settles.
+        assert!(fit_within(&samples, &unpenalised(), &[0.1, 0.9], NEWTON_ITERATIONS).is_ok());
     }
 
     #[test]
