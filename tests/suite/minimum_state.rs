@@ -71,15 +71,15 @@ fn theodorsen_function_with_four_optimised_lags() {
 /// The bundled Goland wing (12 x 40 elements per half, 4 beam modes + gust, 16 k samples up to
 /// 2), errors relative to each entry's largest |Q|. Roger's form (Karpel lag rule, as
 /// bundled) needs 7 lags, 35 states, for 1 % on the mode rows (measured: 6 lags 1.34 %,
-/// 7 lags 0.89 %). The minimum-state form with 16 states and optimised lags: 0.90 % on every
+/// 7 lags 0.89 %). The minimum-state form with 16 states and optimised lags: 0.93 % on every
 /// row (the load rows are fitted afterwards with the same E); the flutter speed of its state
-/// space (eigen) 168.63 m/s against p-k's 168.88 m/s on the sampled GAF (-0.15 %). Asserted:
+/// space (eigen) 168.61 m/s against p-k's 168.88 m/s on the sampled GAF (-0.16 %). Asserted:
 /// Roger's count for 1 % is 7 lags; 16 states (<= half of 35) reach 1 % on every row; the
 /// eigen flutter speed within 0.5 % of p-k (the targets).
 ///
 /// At the 16 Karpel lags without the search, the size penalty is what makes the fit settle on
-/// moderate D: |D| 8.5 in 221 steps (default λ = 1e-8, max error 1.10 %); without it (λ = 0)
-/// D grows while the objective creeps down (|D| 2849 after 1947 steps, measured with a larger
+/// moderate D: |D| 7.4 in 163 steps (default λ = 1e-8, max error 1.29 %); without it (λ = 0)
+/// D grows while the objective creeps down (|D| 6733 after 5293 steps, measured with a larger
 /// budget), so within the budget it is the "did not settle" error. Asserted: both.
 #[test]
 fn goland_wing_with_half_of_rogers_states() {

@@ -20,20 +20,21 @@
 //! its best rank-one approximation (SVD). D E is unchanged by D S, S⁻¹ E (S diagonal), so each
 //! row of E is scaled to unit largest magnitude after every step.
 //!
-//! The alternating steps converge slowly, so where the constraints fit in the polynomial
-//! terms (always, unless `exact_at_zero`, `exact_at_k` and `drop_a2` are all asked) the fit is
-//! made by variable projection instead ([`gauss_newton`]): D eliminated, E moved by
-//! Levenberg-Marquardt steps, until a step lowers the objective by less than
+//! The alternating steps converge slowly: they make the first [`START_ITERATIONS`], and where
+//! the constraints fit in the polynomial terms (always, unless `exact_at_zero`, `exact_at_k`
+//! and `drop_a2` are all asked) variable projection takes over ([`gauss_newton`]): D
+//! eliminated, E moved by Levenberg-Marquardt steps, until a step lowers the objective by less
+//! than
 //! [`RELATIVE_TOLERANCE`] of itself; a fit that does not settle within its budget is an error
 //! ([`RfaError::Stalled`]), not a result.
 //!
 //! With many states the lags crowd together, and pairs of close lags with huge opposite
 //! coefficients mimic terms the form does not have: the objective then falls forever while D
-//! grows (Goland wing, 16 Karpel lags: |D| 2849 after 1947 steps, against O(1) for the data).
+//! grows (Goland wing, 16 Karpel lags: |D| 6733 after 5293 steps, against O(1) for the data).
 //! The objective therefore carries a size penalty λ Σ (w_rc D_rj E_jc)², λ = `regularization`
 //! (default [`super::settings::DEFAULT_REGULARIZATION`], 1e-8): a lag contribution as large as its entry costs
 //! 1e-8 of a sample's relative error squared, while the cancelling pairs cost thousands of
-//! times the misfit they buy (the same run: |D| 8.5, 221 steps, error 1.10 % against 0.90 %).
+//! times the misfit they buy (the same run: |D| 7.4, 163 steps, error 1.29 % against 0.74 %).
 //!
 //! The fitted rows are the mode rows (the aeroelastic loop); the output rows then get their A
 //! and D by one D step with the final E and lags (they do not feed the states). The lags are
@@ -58,10 +59,12 @@ use gauss_newton::{Reduced, refine};
 
 /// Stop when an iteration lowers the objective by less than this fraction of it.
 pub const RELATIVE_TOLERANCE: f64 = 1e-8;
-/// Iterations of the alternating fit at the final lags.
+/// Iterations of the alternating fit at the final lags, where it is the only one.
 pub const MAX_ITERATIONS: usize = 2000;
+/// Alternating iterations from the Roger start before variable projection takes over.
+pub const START_ITERATIONS: usize = 20;
 /// Levenberg-Marquardt steps at the final lags ([`gauss_newton`]); the Goland wing's 16
-/// Karpel lags settle in 221.
+/// Karpel lags settle in 163.
 pub const NEWTON_ITERATIONS: usize = 1000;
 /// Iterations (or steps) per evaluation of the lag search (warm started).
 pub const SEARCH_ITERATIONS: usize = 40;
@@ -308,6 +311,10 @@ fn fit_within(
     let mut sorted = lags.to_vec();
     sorted.sort_by(f64::total_cmp);
     let start = roger_start(&data, &fitted, &sorted).map_err(|f| failed(f, &sorted))?;
+    // Alternating steps (each constrained, each lowering the objective) bring the rank-one
+    // start into the valley; variable projection converges from there.
+    let (start, _, _, _) =
+        alternate(&data, &fitted, start, START_ITERATIONS).map_err(|f| failed(f, &sorted))?;
     let (mut best, mut lag_evaluations) = (start, 0);
     if settings.optimize_lags {
         let k_max = samples.k[samples.k.len() - 1];
