@@ -24,17 +24,16 @@
 //! the constraints fit in the polynomial terms (always, unless `exact_at_zero`, `exact_at_k`
 //! and `drop_a2` are all asked) variable projection takes over ([`gauss_newton`]): D
 //! eliminated, E moved by Levenberg-Marquardt steps, until a step lowers the objective by less
-//! than
-//! [`RELATIVE_TOLERANCE`] of itself; a fit that does not settle within its budget is an error
-//! ([`RfaError::Stalled`]), not a result.
+//! than [`RELATIVE_TOLERANCE`] of itself; a fit that does not settle within its budget is an
+//! error ([`RfaError::Stalled`]), not a result.
 //!
 //! With many states the lags crowd together, and pairs of close lags with huge opposite
 //! coefficients mimic terms the form does not have: the objective then falls forever while D
 //! grows (Goland wing, 16 Karpel lags: |D| 6733 after 5293 steps, against O(1) for the data).
 //! The objective therefore carries a size penalty λ Σ (w_rc D_rj E_jc)², λ = `regularization`
-//! (default [`super::settings::DEFAULT_REGULARIZATION`], 1e-8): a lag contribution as large as its entry costs
-//! 1e-8 of a sample's relative error squared, while the cancelling pairs cost thousands of
-//! times the misfit they buy (the same run: |D| 7.4, 163 steps, error 1.29 % against 0.74 %).
+//! (default [`super::settings::DEFAULT_REGULARIZATION`], 1e-8): a lag contribution as large
+//! as its entry costs 1e-8 of a sample's relative error squared, while the cancelling pairs
+//! cost thousands of times the misfit they buy (the same run: |D| 7.4, 163 steps, error 1.29 % against 0.74 %).
 //!
 //! The fitted rows are the mode rows (the aeroelastic loop); the output rows then get their A
 //! and D by one D step with the final E and lags (they do not feed the states). The lags are
