@@ -203,6 +203,37 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
     }))
 }
 
+/// The scenario text with sweep parameters set to values (each checked as a `[sweep]` value
+/// is, keyed by its parameter name; a `[sweep]` table is left out), and its validated case:
+/// one case of a sweep, made by hand (the Python package's `Case.with_values`).
+pub fn with_values(
+    text: &str,
+    file: &Path,
+    values: &[(String, f64)],
+) -> Result<(String, crate::pipeline::Case), InputError> {
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| InputError::Syntax {
+        file: file.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    table.remove("sweep");
+    for (parameter, value) in values {
+        if !PARAMETERS.iter().any(|(p, _)| p == parameter) {
+            return Err(invalid(
+                file,
+                parameter,
+                format!("is not a sweep parameter; allowed: {}", allowed_names()),
+            ));
+        }
+        check_target(&table, parameter).map_err(|m| invalid(file, parameter, m))?;
+        check_value(&table, parameter, *value).map_err(|m| invalid(file, parameter, m))?;
+        set_value(&mut table, parameter, *value);
+    }
+    let case_text = toml::to_string(&table)
+        .map_err(|e| invalid(file, "(scenario)", format!("cannot write the case: {e}")))?;
+    let case = super::parse(&case_text, file)?;
+    Ok((case_text, case))
+}
+
 fn allowed_names() -> String {
     PARAMETERS
         .iter()

@@ -27,6 +27,7 @@ mod minimum_state;
 mod panelaero_comparison;
 mod paper_numbers;
 mod path_safety;
+mod python_package;
 mod rerun_log;
 mod rfa;
 mod run_section;
