@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
 """Gust-load alleviation (GLA) for the BACT-like section: design, closed-loop run, plot.
 
-    python3 examples/gla/design_gla.py --doublet target/release/doublet --out DIR [--update-repo]
+    python3 examples/gla/design_gla.py --out DIR [--update-repo]
+
+On the Python package (`pip install ./python`, `import doublet`):
 
 1. Copies gla_open_loop.toml and gla_closed_loop.toml (next to this script) into DIR, so the
    repository is not written (the closed loop reads DIR/gla_gain.json).
-2. Loads the open-loop state space with numpy: DIR/export/model.npz from
-   `doublet export DIR/gla_open_loop.toml --format npz --out DIR/export` (arrays A, B, C, D,
-   states, inputs, outputs, time_step; the same model as the run's model.json).
-3. Runs the open loop (`doublet run ... --out DIR/open_loop`) and takes its logged CS-25 1-cos
-   gust inputs (gust.w, gust.w_dot, gust.w_ddot) as the design load case.
+2. Loads the open-loop state space: `doublet.load(DIR/gla_open_loop.toml).state_space()`
+   (A, B, C, D, states, inputs, outputs, time_step: the run's model.json).
+3. Runs the open loop (`case.run(out=DIR/open_loop)`, which also writes the run's files) and
+   takes its CS-25 1-cos gust inputs (gust.w, gust.w_dot, gust.w_ddot) as the design load
+   case.
 4. Designs a static output feedback  command.flap = K [plunge_rate, pitch_rate]  (a velocity
    signal from an integrated accelerometer at the elastic axis and a rate gyro; the
    accelerations themselves have a direct command feedthrough here, through the flap's
@@ -25,7 +27,7 @@
    margin (the factor on K to instability, at least 2 required) are checked after.
 5. Writes DIR/gla_gain.json (the [feedback] gain file) and DIR/gla_design.json (gain,
    closed-loop eigenvalues, margins, predicted peaks), runs the closed loop
-   (`--out DIR/closed_loop`), and writes DIR/gla_root_bending_moment.svg (open vs closed-loop
+   (`out=DIR/closed_loop`), and writes DIR/gla_root_bending_moment.svg (open vs closed-loop
    root bending moment, flap deflection) and DIR/gla_result.json (measured peaks, reduction).
 
 --update-repo copies the gain to examples/gla/gla_gain.json and the plot to
@@ -36,12 +38,13 @@ import argparse
 import json
 import math
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import control as ct
+
+import doublet
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
@@ -52,32 +55,17 @@ RBM = "root_bending_moment"
 FLAP = "flap.deflection"
 
 
-def run(cmd):
-    """Runs a command, echoing it; stops the script with its output on failure."""
-    print("$", " ".join(str(c) for c in cmd), flush=True)
-    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"design_gla: command failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
-    return p.stdout
+def load_model(scenario):
+    """The open-loop state space of the scenario (model.json's A, B, C, D and names)."""
+    ss = doublet.load(scenario).state_space()
+    return ss.A, ss.B, ss.C, ss.D, ss.states, ss.inputs, ss.outputs, float(ss.time_step)
 
 
-def load_model(doublet, scenario, out):
-    """The open-loop state space from `doublet export --format npz` (numpy only)."""
-    exp = out / "export"
-    run([doublet, "export", scenario, "--format", "npz", "--out", exp])
-    with np.load(exp / "model.npz", allow_pickle=False) as z:
-        mats = [np.array(z[k], dtype=float) for k in "ABCD"]
-        names = [[str(s) for s in z[k]] for k in ("states", "inputs", "outputs")]
-        dt = float(z["time_step"])
-    return (*mats, *names, dt)
-
-
-def read_csv(path):
-    """timeseries.csv as {column: array}."""
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {name: data[:, i] for i, name in enumerate(header)}
+def run(scenario, out):
+    """The scenario's run as {signal: array} with "time" (timeseries.csv's columns); its files
+    in `out`."""
+    result = doublet.load(scenario).run(out=out)
+    return {"time": result["time"], **result["inputs"], **result["outputs"]}
 
 
 class Design:
@@ -295,26 +283,23 @@ def plot(path, ol, cl, res, flap_limit_deg):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--doublet", required=True, help="the doublet binary")
     ap.add_argument("--out", required=True, help="output folder (created)")
     ap.add_argument("--flap-limit-deg", type=float, default=10.0,
                     help="peak flap deflection allowed in the design gust (deg), default 10")
     ap.add_argument("--update-repo", action="store_true",
                     help="copy the gain to examples/gla/ and the plot to docs/")
     args = ap.parse_args()
-    doublet = Path(args.doublet).resolve()
     out = Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     for f in ("gla_open_loop.toml", "gla_closed_loop.toml"):
         shutil.copyfile(HERE / f, out / f)
     flap_limit = math.radians(args.flap_limit_deg)
 
-    A, B, C, D, states, inputs, outputs, dt = load_model(doublet, out / "gla_open_loop.toml", out)
+    A, B, C, D, states, inputs, outputs, dt = load_model(out / "gla_open_loop.toml")
     # Open loop: the baseline and the design gust.
-    run([doublet, "run", out / "gla_open_loop.toml", "--out", out / "open_loop"])
-    ol = read_csv(out / "open_loop" / "timeseries.csv")
+    ol = run(out / "gla_open_loop.toml", out / "open_loop")
     if abs(float(ol["time"][1] - ol["time"][0]) - dt) > 1e-12:
-        sys.exit("design_gla: model.npz time_step differs from the log's step")
+        sys.exit("design_gla: the model's time_step differs from the run's step")
     gust = np.column_stack([ol[g] for g in GUST])
     d = Design(A, B, C, D, inputs, outputs, dt, gust)
 
@@ -350,7 +335,7 @@ def main():
         "law": "command.flap = K [plunge_rate, pitch_rate] (rad per m/s, rad per rad/s), "
                "sampled at the simulation step",
         "gain": gain,
-        "model_source": "doublet export --format npz (export/model.npz)",
+        "model_source": "doublet.load(gla_open_loop.toml).state_space() (model.json)",
         "states": len(states),
         "time_step": dt,
         "design_case": "the open-loop run's CS-25 1-cos gust (gust.w, gust.w_dot, gust.w_ddot)",
@@ -381,8 +366,7 @@ def main():
     (out / "gla_design.json").write_text(json.dumps(report, indent=2) + "\n")
 
     # Closed loop with the gain just written next to the scenario.
-    run([doublet, "run", out / "gla_closed_loop.toml", "--out", out / "closed_loop"])
-    cl = read_csv(out / "closed_loop" / "timeseries.csv")
+    cl = run(out / "gla_closed_loop.toml", out / "closed_loop")
     summary = json.loads((out / "closed_loop" / "summary.json").read_text())
     i_ol, i_cl = int(np.argmax(np.abs(ol[RBM]))), int(np.argmax(np.abs(cl[RBM])))
     m_ol, m_cl = float(abs(ol[RBM][i_ol])), float(abs(cl[RBM][i_cl]))

@@ -1,8 +1,9 @@
 //! The gust-load-alleviation example (`examples/gla/`): `design_gla.py` designs the static
 //! output feedback command.flap = K [plunge_rate, pitch_rate] with python-control on the
-//! exported state space, runs the open and closed loop with the built `doublet` and plots them.
-//! Runs only when `DOUBLET_PYTHON` names a python with numpy, control and matplotlib
-//! (`.ci/run` sets it); otherwise it says clearly that it was skipped.
+//! state space of the Python package (`import doublet`), runs the open and closed loop with it
+//! and plots them. Runs only when `DOUBLET_PYTHON` names a python with numpy, control,
+//! matplotlib and the package (`.ci/run` installs them); otherwise it says clearly that it was
+//! skipped.
 //!
 //! Checked on the script's fresh output: the closed loop is stable (continuous and sampled,
 //! gain margin), the peak root bending moment of the CS-25 design gust drops by at least 10 %,
@@ -75,7 +76,7 @@ fn gla_example_designs_and_alleviates() {
     let Some(python) = tool_or_skip(
         "DOUBLET_PYTHON",
         "gla_example",
-        "a python with numpy, control, matplotlib: examples/gla/design_gla.py",
+        "a python with numpy, control, matplotlib and the package (pip install ./python): examples/gla/design_gla.py",
     ) else {
         return;
     };
@@ -85,8 +86,6 @@ fn gla_example_designs_and_alleviates() {
     run_checked(
         Command::new(&python)
             .arg(manifest().join("examples/gla/design_gla.py"))
-            .arg("--doublet")
-            .arg(env!("CARGO_BIN_EXE_doublet"))
             .arg("--out")
             .arg(&dir),
         "design_gla.py",
