@@ -96,6 +96,7 @@
 //! ```
 
 pub mod aero;
+pub mod atmosphere;
 pub mod export;
 pub mod files;
 pub mod flutter;

@@ -53,6 +53,22 @@ impl UnitSystem {
         }
     }
 
+    /// One mass unit in kilograms (t = 1000 kg; 1 lbf s²/in = 4.4482216152605 N s² / 0.0254 m;
+    /// 1 slug = 4.4482216152605 / 0.3048 kg).
+    pub fn kilogram(self) -> f64 {
+        match self {
+            UnitSystem::Si => 1.0,
+            UnitSystem::MillimetreTonne => 1e3,
+            UnitSystem::InchPound => 4.448_221_615_260_5 / 0.0254,
+            UnitSystem::FootSlug => 4.448_221_615_260_5 / 0.3048,
+        }
+    }
+
+    /// One density unit (mass / length³) in kg/m³.
+    pub fn kilogram_per_cubic_metre(self) -> f64 {
+        self.kilogram() / self.metre().powi(3)
+    }
+
     pub fn length(self) -> &'static str {
         match self {
             UnitSystem::Si => "m",
@@ -130,6 +146,11 @@ mod tests {
             (UnitSystem::InchPound, lbf / 0.0254, lbf),
             (UnitSystem::FootSlug, lbf / 0.3048, lbf),
         ] {
+            assert!(
+                (system.kilogram() - kg).abs() < 1e-12 * kg,
+                "{}",
+                system.name()
+            );
             let f = kg * system.metre();
             assert!((f - newton).abs() < 1e-12 * newton, "{}", system.name());
             assert_eq!(UnitSystem::from_name(system.name()), Some(system));

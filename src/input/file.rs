@@ -11,7 +11,8 @@ pub struct ScenarioFile {
     /// Folder name under logs/; defaults to the file stem.
     pub name: Option<String>,
     pub reference: ReferenceInput,
-    pub flow: FlowInput,
+    /// Optional when `[flight]` gives `mach` or `equivalent_airspeed` (the Mach follows).
+    pub flow: Option<FlowInput>,
     #[serde(default)]
     pub surface: Vec<SurfaceInput>,
     #[serde(default)]
@@ -133,14 +134,20 @@ pub struct ActuatorInput {
     pub damping: Option<f64>,
 }
 
-/// `[flight]`: true airspeed, in the scenario's units.
+/// `[flight]`, in the scenario's units: `airspeed` (TAS) + `density`, or a flight point of the
+/// standard atmosphere, `mach` + `altitude` or `equivalent_airspeed` + `altitude`, from which
+/// the airspeed, the density and `[flow] mach` follow ([`crate::atmosphere`]).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlightInput {
     /// U, TAS; needed by `doublet run` and `export`, not by `flutter` (its own airspeeds).
     pub airspeed: Option<f64>,
     /// ρ.
-    pub density: f64,
+    pub density: Option<f64>,
+    /// M at `altitude` (ISA): TAS = M a(h), ρ = ρ(h).
+    pub mach: Option<f64>,
+    /// EAS at `altitude` (ISA): TAS = EAS sqrt(ρ0/ρ(h)), ρ = ρ(h).
+    pub equivalent_airspeed: Option<f64>,
     /// The altitude, in the length unit (for the CS-25 gust velocity when `[gust]` gives no amplitude nor altitude); default 0.
     pub altitude: Option<f64>,
 }

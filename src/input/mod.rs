@@ -8,6 +8,7 @@
 
 mod aero;
 pub mod file;
+mod flight;
 mod flutter;
 mod frequency;
 mod plant;
@@ -162,7 +163,7 @@ impl Validator<'_> {
         }
     }
 
-    pub(super) fn scenario(&self, input: ScenarioFile) -> Checked<Case> {
+    pub(super) fn scenario(&self, mut input: ScenarioFile) -> Checked<Case> {
         let name = match &input.name {
             Some(n) => self.run_name(n)?,
             None => {
@@ -179,7 +180,8 @@ impl Validator<'_> {
         if b <= 0.0 {
             return Err(self.error("reference.semichord", format!("must be > 0, got {b}")));
         }
-        let mach = self.finite("flow.mach", input.flow.mach)?;
+        let mach = self.flight_point(&mut input)?;
+        let mach = self.finite("flow.mach", mach)?;
         if !(0.0..1.0).contains(&mach) {
             return Err(self.error(
                 "flow.mach",

@@ -35,7 +35,17 @@ impl Validator<'_> {
                 ),
             ));
         };
-        let density = self.finite("flight.density", f.density)?;
+        let Some(density) = f.density else {
+            return Err(self.error(
+                "flight.density",
+                format!(
+                    "missing: give density ({}) with airspeed, or a flight point of the \
+                     standard atmosphere: mach or equivalent_airspeed with altitude",
+                    self.units.density()
+                ),
+            ));
+        };
+        let density = self.finite("flight.density", density)?;
         if !(density > 0.0) {
             return Err(self.error(
                 "flight.density",

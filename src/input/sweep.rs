@@ -40,7 +40,7 @@ use crate::sim::gust::{MAX_GRADIENT, MIN_GRADIENT};
 use crate::units::UnitSystem;
 
 /// The parameters a sweep may vary, with what each value must be.
-pub const PARAMETERS: [(&str, &str); 4] = [
+pub const PARAMETERS: [(&str, &str); 8] = [
     (
         "gust.gradient",
         "the gust gradient H, in [9, 107] m (CS 25.341(a)(3)) in the file's length unit; needs [gust] kind = \"one_minus_cosine\"",
@@ -54,6 +54,24 @@ pub const PARAMETERS: [(&str, &str); 4] = [
         "command.frequency_hz",
         "the frequency in Hz of every [[command]] of kind \"sine\", >= 0 and below the Nyquist \
          frequency 1/(2 simulation.time_step)",
+    ),
+    (
+        "gust.sign",
+        "1 (upward gust) or -1 (downward); needs [gust] kind = \"one_minus_cosine\" or \
+         \"sharp_edged\"",
+    ),
+    (
+        "flight.altitude",
+        "the altitude of the flight point in the file's length unit, -1000 m to 20 000 m; needs \
+         [flight] mach or equivalent_airspeed (the airspeed and density follow)",
+    ),
+    (
+        "flight.mach",
+        "the flight Mach number, in (0, 1); needs [flight] mach with altitude",
+    ),
+    (
+        "flight.equivalent_airspeed",
+        "the equivalent airspeed, > 0; needs [flight] equivalent_airspeed with altitude",
     ),
 ];
 
@@ -266,6 +284,40 @@ fn check_target(table: &toml::Table, parameter: &str) -> Result<(), String> {
             }
         }
         "flow.mach" => {}
+        "gust.sign" => {
+            let kind = sub(table, "gust")
+                .and_then(|g| g.get("kind"))
+                .and_then(|k| k.as_str());
+            if !matches!(kind, Some("one_minus_cosine" | "sharp_edged")) {
+                return Err(
+                    "\"gust.sign\" needs a [gust] table with kind = \"one_minus_cosine\" \
+                            or \"sharp_edged\""
+                        .into(),
+                );
+            }
+        }
+        "flight.altitude" | "flight.mach" | "flight.equivalent_airspeed" => {
+            let flight = sub(table, "flight");
+            let has = |key: &str| flight.is_some_and(|f| f.contains_key(key));
+            let ok = match parameter {
+                "flight.altitude" => has("mach") || has("equivalent_airspeed"),
+                "flight.mach" => has("mach"),
+                _ => has("equivalent_airspeed"),
+            };
+            if !ok {
+                let form = if parameter == "flight.equivalent_airspeed" {
+                    "equivalent_airspeed"
+                } else if parameter == "flight.mach" {
+                    "mach"
+                } else {
+                    "mach or equivalent_airspeed"
+                };
+                return Err(format!(
+                    "\"{parameter}\" needs [flight] {form} with altitude (a flight point of the \
+                     standard atmosphere, so that the airspeed and density follow)"
+                ));
+            }
+        }
         "command.frequency_hz" => {
             if sine_commands(table) == 0 {
                 return Err(
@@ -312,6 +364,13 @@ fn check_value(table: &toml::Table, parameter: &str, value: f64) -> Result<(), S
         "gust.gradient" => (MIN_GRADIENT..=MAX_GRADIENT).contains(&(value * metre_of(table))),
         "flight.airspeed" => value > 0.0,
         "flow.mach" => (0.0..1.0).contains(&value),
+        "gust.sign" => value == 1.0 || value == -1.0,
+        "flight.altitude" => {
+            let (lo, hi) = super::flight::ALTITUDE_RANGE_M;
+            (lo..=hi).contains(&(value * metre_of(table)))
+        }
+        "flight.mach" => value > 0.0 && value < 1.0,
+        "flight.equivalent_airspeed" => value > 0.0,
         "command.frequency_hz" => {
             let dt = sub(table, "simulation")
                 .and_then(|s| s.get("time_step"))
@@ -345,6 +404,12 @@ fn set_value(table: &mut toml::Table, parameter: &str, value: f64) {
         "gust.gradient" => set(table, "gust", "gradient"),
         "flight.airspeed" => set(table, "flight", "airspeed"),
         "flow.mach" => set(table, "flow", "mach"),
+        "gust.sign" => set(table, "gust", "sign"),
+        "flight.altitude" | "flight.mach" | "flight.equivalent_airspeed" => {
+            set(table, "flight", &parameter["flight.".len()..]);
+            // The flow's Mach follows the flight point's (`[flow]` holds nothing else).
+            table.remove("flow");
+        }
         "command.frequency_hz" => {
             if let Some(commands) = table.get_mut("command").and_then(|c| c.as_array_mut()) {
                 for c in commands.iter_mut().filter_map(|c| c.as_table_mut()) {

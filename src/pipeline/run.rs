@@ -17,11 +17,9 @@ use crate::sim::turbulence::white_noise;
 use crate::statespace::feedback::Feedback;
 use crate::statespace::{self, Plant, StateSpace};
 
-/// ISA speed of sound (m/s): T = 288.15 - 0.0065 h up to 11 km, 216.65 K above (ICAO Doc
-/// 7488), a = sqrt(γ R T) with γ = 1.4, R = 287.053 J/(kg K).
+/// ISA speed of sound (m/s) at `altitude` (m), [`crate::atmosphere`].
 pub fn isa_speed_of_sound(altitude: f64) -> f64 {
-    let t = (288.15 - 0.0065 * altitude.min(11_000.0)).max(1.0);
-    (1.4 * 287.053 * t).sqrt()
+    crate::atmosphere::Atmosphere::at(altitude).speed_of_sound
 }
 
 /// The input vector u(t) of the state space: gust w, w', w'' (m/s, m/s², m/s³ in SI) then one

@@ -291,17 +291,10 @@ pub fn alleviation_from_keys(
 /// Atmosphere 1976) at geopotential altitude `altitude_m`: troposphere (lapse 6.5 K/km) to
 /// 11 000 m, isothermal 216.65 K layer above (valid to 20 000 m; used unchanged beyond).
 pub fn isa_density_ratio(altitude_m: f64) -> f64 {
-    const T0: f64 = 288.15;
-    const LAPSE: f64 = 0.0065;
-    // g0 / (R L) - 1 with g0 = 9.80665, R = 287.05287.
-    const EXPONENT: f64 = 9.80665 / (287.05287 * LAPSE) - 1.0;
-    const H_TROPOPAUSE: f64 = 11000.0;
-    if altitude_m <= H_TROPOPAUSE {
-        return (1.0 - LAPSE * altitude_m / T0).powf(EXPONENT);
-    }
-    let t11 = T0 - LAPSE * H_TROPOPAUSE;
-    let sigma11 = (t11 / T0).powf(EXPONENT);
-    sigma11 * (-(9.80665 / (287.05287 * t11)) * (altitude_m - H_TROPOPAUSE)).exp()
+    // σ = (T/T0)^(g0/(R L) - 1) in the troposphere, σ11 exp(-g0 (h - 11 km)/(R T11)) above:
+    // ρ/ρ(0) of [`crate::atmosphere`].
+    crate::atmosphere::Atmosphere::at(altitude_m).density
+        / crate::atmosphere::Atmosphere::at(0.0).density
 }
 
 // ---- Scenario input ---------------------------------------------------------------------
@@ -337,6 +330,8 @@ pub struct GustInput {
     pub max_zero_fuel_weight: Option<f64>,
     pub max_operating_altitude: Option<f64>,
     pub density_ratio: Option<f64>,
+    /// 1 (upward, default) or -1 (downward): multiplies the amplitude.
+    pub sign: Option<f64>,
     pub intensity: Option<f64>,
     pub scale: Option<f64>,
     pub seed: Option<u64>,
@@ -407,8 +402,19 @@ const KEYS_DISCRETE: &[&str] = &[
     "max_zero_fuel_weight",
     "max_operating_altitude",
     "density_ratio",
+    "sign",
 ];
-const KEYS_SHARP: &[&str] = &["amplitude", "ramp"];
+/// The keys of KEYS_DISCRETE that only feed the CS-25 design velocity.
+const KEYS_CS25: &[&str] = &[
+    "altitude",
+    "alleviation_factor",
+    "max_landing_weight",
+    "max_takeoff_weight",
+    "max_zero_fuel_weight",
+    "max_operating_altitude",
+    "density_ratio",
+];
+const KEYS_SHARP: &[&str] = &["amplitude", "ramp", "sign"];
 const KEYS_CONTINUOUS: &[&str] = &["intensity", "scale", "seed"];
 
 /// Largest accepted gust velocity or intensity, m/s: far above any design value, it only keeps
@@ -432,6 +438,7 @@ impl GustInput {
                 self.max_operating_altitude.is_some(),
             ),
             ("density_ratio", self.density_ratio.is_some()),
+            ("sign", self.sign.is_some()),
             ("intensity", self.intensity.is_some()),
             ("scale", self.scale.is_some()),
             ("seed", self.seed.is_some()),
@@ -509,17 +516,26 @@ impl GustInput {
         };
         Ok(Gust::OneMinusCosine(DiscreteGust {
             gradient,
-            amplitude,
+            amplitude: amplitude * self.sign()?,
         }))
+    }
+
+    /// `sign`: 1 (upward gust, default) or -1 (downward).
+    fn sign(&self) -> Result<f64, KeyError> {
+        match self.sign {
+            None => Ok(1.0),
+            Some(s) if s == 1.0 || s == -1.0 => Ok(s),
+            Some(s) => Err(KeyError::new(
+                "sign",
+                format!("{s} is not allowed: 1 (upward gust) or -1 (downward)"),
+            )),
+        }
     }
 
     /// The first CS-25 key given (altitude, F_g and density inputs).
     fn cs25_key(&self) -> Option<&'static str> {
         let given = self.given_keys();
-        KEYS_DISCRETE[2..]
-            .iter()
-            .copied()
-            .find(|k| given.contains(k))
+        KEYS_CS25.iter().copied().find(|k| given.contains(k))
     }
 
     /// U_ds from CS 25.341(a) when `amplitude` is not given.
@@ -578,7 +594,7 @@ impl GustInput {
             ));
         }
         Ok(Gust::SharpEdged(SharpEdged {
-            amplitude,
+            amplitude: amplitude * self.sign()?,
             ramp: self.ramp,
         }))
     }

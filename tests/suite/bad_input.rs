@@ -482,7 +482,6 @@ fn unknown_keys_at_every_level() {
 fn missing_required_keys() {
     let serde_level = [
         (edit("root_chord = 2.5\n", ""), "root_chord"),
-        (edit("[flow]\nmach = 0.6\n", ""), "flow"),
         (edit("semichord = 1.0\n", ""), "semichord"),
         (edit("k = [0.0, 0.3]\n", ""), "k"),
         (
@@ -495,7 +494,16 @@ fn missing_required_keys() {
     for (text, key) in serde_level {
         assert_syntax(&text, &[&format!("missing field `{key}`")]);
     }
-    // Keys that are required in some combination only: checked by the validator.
+    // Keys that are required in some combination only: checked by the validator. [flow] may
+    // be left out when [flight] is a flight point (mach or equivalent_airspeed with altitude).
+    assert_invalid(
+        &edit("[flow]\nmach = 0.6\n", ""),
+        "flow.mach",
+        &[
+            "missing",
+            "[flight] mach or equivalent_airspeed with altitude",
+        ],
+    );
     assert_invalid(
         &edit("nchord = 4\n", ""),
         "surface[0].nchord",

@@ -8,6 +8,7 @@ mod bad_input;
 mod dask_example;
 mod determinism;
 mod export;
+mod flight_point;
 mod flutter;
 mod frequency_response;
 mod fuzz_scenario;
