@@ -49,7 +49,7 @@ pub fn command(
     let summary = summary_json(
         &sweep.name,
         &sweep.file.display().to_string(),
-        &sweep.parameter,
+        &sweep.parameters,
         sweep.cases.len(),
         shard,
         &run.rows,

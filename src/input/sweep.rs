@@ -75,12 +75,13 @@ pub const PARAMETERS: [(&str, &str); 8] = [
     ),
 ];
 
-/// `[sweep]` as written.
+/// `[sweep]` as written: one parameter and its values, or `[sweep.grid]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SweepInput {
-    parameter: String,
-    values: Vec<f64>,
+    parameter: Option<String>,
+    values: Option<Vec<f64>>,
+    grid: Option<toml::Table>,
 }
 
 /// Parses `--shard i/n` (0 <= i < n, n >= 1).
@@ -154,54 +155,72 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
             file,
             "sweep",
             format!(
-                "{}; allowed keys: parameter (one of {}), values (a list of numbers)",
+                "{}; allowed keys: parameter (one of {}) and values (a list of numbers), or a \
+                 [sweep.grid] table of parameter = [values]",
                 e.to_string().trim_end(),
                 allowed_names()
             ),
         )
     })?;
-    let Some((parameter, _)) = PARAMETERS.iter().find(|(p, _)| *p == input.parameter) else {
-        return Err(invalid(
-            file,
-            "sweep.parameter",
-            format!(
-                "unknown parameter `{}`; allowed: {}",
-                input.parameter,
-                allowed_names()
-            ),
-        ));
-    };
-    if input.values.is_empty() {
-        return Err(invalid(
-            file,
-            "sweep.values",
-            "is empty; list at least one value",
-        ));
+    let sweep_axes = axes(file, input)?;
+    check_compatible(file, &sweep_axes.axes)?;
+    for (i, (parameter, _)) in sweep_axes.axes.iter().enumerate() {
+        // The one-parameter form names `sweep.parameter` for a missing target table.
+        let key = if sweep_axes.grid {
+            sweep_axes.key(i)
+        } else {
+            "sweep.parameter".to_string()
+        };
+        check_target(&table, parameter).map_err(|m| invalid(file, &key, m))?;
     }
-    check_target(&table, parameter).map_err(|m| invalid(file, "sweep.parameter", m))?;
+    let axes = &sweep_axes.axes;
     let mut names = HashSet::new();
     let mut cases = Vec::new();
-    for (index, &value) in input.values.iter().enumerate() {
-        let key = format!("sweep.values[{index}]");
-        check_value(&table, parameter, value).map_err(|m| invalid(file, &key, m))?;
-        let name = case_name(parameter, value);
+    // The Cartesian product in the order written: the last parameter varies fastest.
+    let count: usize = axes.iter().map(|(_, v)| v.len()).product();
+    for index in 0..count {
+        let mut rest = index;
+        let mut picks = vec![0; axes.len()];
+        for (a, (_, values)) in axes.iter().enumerate().rev() {
+            picks[a] = rest % values.len();
+            rest /= values.len();
+        }
+        let mut case = table.clone();
+        let mut values = Vec::with_capacity(axes.len());
+        let mut parts = Vec::with_capacity(axes.len());
+        for (a, (parameter, list)) in axes.iter().enumerate() {
+            let value = list[picks[a]];
+            let key = format!("{}[{}]", sweep_axes.key(a), picks[a]);
+            check_value(&table, parameter, value).map_err(|m| invalid(file, &key, m))?;
+            set_value(&mut case, parameter, value);
+            values.push(value);
+            parts.push(case_name(parameter, value));
+        }
+        let name = parts.join(GRID_SEPARATOR);
+        let key = if axes.len() == 1 {
+            format!("{}[{index}]", sweep_axes.key(0))
+        } else {
+            format!("sweep.grid (case {index}, {name})")
+        };
         if !names.insert(name.clone()) {
             return Err(invalid(
                 file,
                 &key,
-                format!("{value} repeats an earlier value (case `{name}`); list each value once"),
+                format!(
+                    "{} repeats an earlier value (case `{name}`); list each value once",
+                    values[0]
+                ),
             ));
         }
-        let mut case = table.clone();
-        set_value(&mut case, parameter, value);
         let case_text = toml::to_string(&case)
             .map_err(|e| invalid(file, &key, format!("cannot write case {name}: {e}")))?;
         let case = super::parse(&case_text, file)
-            .map_err(|e| invalid(file, &key, format!("{parameter} = {value}: {e}")))?;
+            .map_err(|e| invalid(file, &key, format!("{name}: {e}")))?;
         cases.push(SweepCase {
             index,
             name,
-            value,
+            value: values[0],
+            values,
             case,
         });
     }
@@ -213,12 +232,153 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
             "is a `doublet run` table and needs a [structure] table",
         ));
     }
+    let parameters: Vec<String> = axes.iter().map(|(p, _)| p.to_string()).collect();
     Ok(Some(Sweep {
         name,
         file: file.to_path_buf(),
-        parameter: parameter.to_string(),
+        parameter: parameters.join(","),
+        parameters,
         cases,
     }))
+}
+
+/// Between the parts of a grid case's name (each `<parameter>=<value>`).
+pub const GRID_SEPARATOR: &str = "__";
+
+/// The parameters of a sweep and their values, and whether they came as `[sweep.grid]`.
+struct Axes {
+    grid: bool,
+    axes: Vec<(&'static str, Vec<f64>)>,
+}
+
+impl Axes {
+    /// The key of axis `a` in messages: `sweep.values` in the one-parameter form, else
+    /// `sweep.grid."<parameter>"`.
+    fn key(&self, a: usize) -> String {
+        if self.grid {
+            format!("sweep.grid.\"{}\"", self.axes[a].0)
+        } else {
+            "sweep.values".to_string()
+        }
+    }
+}
+
+/// The parameters and their values: `parameter` + `values`, or `[sweep.grid]` in the order
+/// written.
+fn axes(file: &Path, input: SweepInput) -> Result<Axes, InputError> {
+    let known = |key: &str, name: &str| -> Result<&'static str, InputError> {
+        PARAMETERS
+            .iter()
+            .find(|(p, _)| *p == name)
+            .map(|(p, _)| *p)
+            .ok_or_else(|| {
+                invalid(
+                    file,
+                    key,
+                    format!("unknown parameter `{name}`; allowed: {}", allowed_names()),
+                )
+            })
+    };
+    let nonempty = |key: &str, values: &[f64]| {
+        if values.is_empty() {
+            Err(invalid(file, key, "is empty; list at least one value"))
+        } else {
+            Ok(())
+        }
+    };
+    match (input.parameter, input.values, input.grid) {
+        (Some(parameter), Some(values), None) => {
+            let parameter = known("sweep.parameter", &parameter)?;
+            nonempty("sweep.values", &values)?;
+            Ok(Axes {
+                grid: false,
+                axes: vec![(parameter, values)],
+            })
+        }
+        (None, None, Some(grid)) => {
+            if grid.is_empty() {
+                return Err(invalid(
+                    file,
+                    "sweep.grid",
+                    format!(
+                        "is empty; give parameter = [values] rows, parameters: {}",
+                        allowed_names()
+                    ),
+                ));
+            }
+            let mut axes = Vec::with_capacity(grid.len());
+            for (name, list) in grid {
+                let key = format!("sweep.grid.\"{name}\"");
+                let parameter = known(&key, &name)?;
+                let values: Vec<f64> = list
+                    .as_array()
+                    .and_then(|a| {
+                        a.iter()
+                            .map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+                            .collect()
+                    })
+                    .ok_or_else(|| invalid(file, &key, "must be a list of numbers"))?;
+                nonempty(&key, &values)?;
+                axes.push((parameter, values));
+            }
+            Ok(Axes { grid: true, axes })
+        }
+        (_, _, Some(_)) => Err(invalid(
+            file,
+            "sweep.grid",
+            "give either parameter and values (one parameter) or a [sweep.grid] table, not both",
+        )),
+        (None, _, None) => Err(invalid(
+            file,
+            "sweep.parameter",
+            format!(
+                "missing: give parameter (one of {}) and values, or a [sweep.grid] table",
+                allowed_names()
+            ),
+        )),
+        (Some(_), None, None) => Err(invalid(
+            file,
+            "sweep.values",
+            "missing: a list of the parameter's values",
+        )),
+    }
+}
+
+/// Parameters of one grid that would set the same thing twice or contradict each other.
+fn check_compatible(file: &Path, axes: &[(&'static str, Vec<f64>)]) -> Result<(), InputError> {
+    let has = |p: &str| axes.iter().any(|(q, _)| *q == p);
+    let flight_point = [
+        "flight.altitude",
+        "flight.mach",
+        "flight.equivalent_airspeed",
+    ];
+    let conflicts: [(&str, &[&str], &str); 3] = [
+        (
+            "flow.mach",
+            &flight_point,
+            "the flight point sets the Mach number of the aerodynamics",
+        ),
+        (
+            "flight.airspeed",
+            &flight_point,
+            "the flight point sets the airspeed",
+        ),
+        (
+            "flight.mach",
+            &["flight.equivalent_airspeed"],
+            "a flight point is mach or equivalent_airspeed, not both",
+        ),
+    ];
+    for (a, others, why) in conflicts {
+        if let Some(b) = others.iter().find(|b| has(a) && has(b)) {
+            return Err(invalid(
+                file,
+                &format!("sweep.grid.\"{a}\""),
+                format!("contradicts \"{b}\" in the same grid: {why}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The scenario text with sweep parameters set to values (each checked as a `[sweep]` value

@@ -53,7 +53,7 @@ fn overall_output(outputs: &[(String, String)]) -> Option<String> {
 pub fn summary_json(
     scenario: &str,
     file: &str,
-    parameter: &str,
+    parameters: &[String],
     cases_total: usize,
     shard: Option<Shard>,
     rows: &[CaseRow],
@@ -80,7 +80,8 @@ pub fn summary_json(
     json!({
         "scenario": scenario,
         "file": file,
-        "parameter": parameter,
+        "parameter": parameters.join(","),
+        "parameters": parameters,
         "cases_total": cases_total,
         "cases_run": rows.len(),
         "shard": shard.map(|s| json!({"index": s.index, "count": s.count})),
@@ -101,14 +102,25 @@ pub fn summary_csv(summary: &Value, rows: &[CaseRow]) -> String {
     let mut rows = rows.to_vec();
     rows.sort_by_key(|r| r.index);
     let outputs = outputs_of(&rows);
-    let parameter = summary["parameter"].as_str().unwrap_or("value");
-    let mut s = format!("index,case,{parameter}");
+    let parameters: Vec<&str> = summary["parameters"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|p| p.as_str()).collect())
+        .unwrap_or_else(|| vec![summary["parameter"].as_str().unwrap_or("value")]);
+    let grid = parameters.len() > 1;
+    let mut s = format!("index,case,{}", parameters.join(","));
     for (o, _) in &outputs {
         let _ = write!(s, ",{o}");
     }
     s.push_str(",critical_for\n");
     for row in &rows {
-        let _ = write!(s, "{},{},{}", row.index, row.name, row.value);
+        let _ = write!(s, "{},{}", row.index, row.name);
+        if grid {
+            for v in &row.values {
+                let _ = write!(s, ",{v}");
+            }
+        } else {
+            let _ = write!(s, ",{}", row.value);
+        }
         for (o, _) in &outputs {
             match row.peaks.iter().find(|p| p.output == *o) {
                 Some(p) => {
@@ -216,7 +228,15 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
         let this = (
             v["scenario"].as_str().unwrap_or("").to_string(),
             v["file"].as_str().unwrap_or("").to_string(),
-            v["parameter"].as_str().unwrap_or("").to_string(),
+            v["parameters"]
+                .as_array()
+                .map(|a| {
+                    a.iter()
+                        .filter_map(|p| p.as_str())
+                        .collect::<Vec<_>>()
+                        .join(",")
+                })
+                .unwrap_or_else(|| v["parameter"].as_str().unwrap_or("").to_string()),
             v["cases_total"].as_u64().unwrap_or(0) as usize,
             v["shard"]["count"].as_u64().unwrap_or(0) as usize,
         );
@@ -273,7 +293,8 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
             missing.join(", ")
         )));
     }
-    let summary = summary_json(&scenario, &file, &parameter, total, None, &rows);
+    let parameters: Vec<String> = parameter.split(',').map(str::to_string).collect();
+    let summary = summary_json(&scenario, &file, &parameters, total, None, &rows);
     write_summary(dir, "sweep_summary", &summary, &rows)?;
     Ok(summary)
 }

@@ -18,11 +18,14 @@ use crate::rfa;
 /// One case of a sweep: the scenario with the parameter set.
 #[derive(Debug, Clone)]
 pub struct SweepCase {
-    /// 0-based position in `values`.
+    /// 0-based position in `values` (a grid: in the Cartesian product, last parameter
+    /// fastest).
     pub index: usize,
-    /// The folder name, `<parameter>=<value>` (sanitized).
+    /// The folder name, `<parameter>=<value>` (sanitized; a grid's joined by `__`).
     pub name: String,
+    /// The first parameter's value; `values`: every parameter's, in `Sweep::parameters` order.
     pub value: f64,
+    pub values: Vec<f64>,
     pub case: Case,
 }
 
@@ -32,7 +35,9 @@ pub struct Sweep {
     /// The scenario name (the sweep's folder under logs/).
     pub name: String,
     pub file: PathBuf,
+    /// The parameters joined by `,` (one for a `parameter`/`values` sweep).
     pub parameter: String,
+    pub parameters: Vec<String>,
     pub cases: Vec<SweepCase>,
 }
 
@@ -71,6 +76,9 @@ pub struct CaseRow {
     pub value: f64,
     /// The case folder, relative to the sweep folder.
     pub folder: String,
+    /// Every parameter's value (a grid), in the sweep's `parameters` order.
+    #[serde(default)]
+    pub values: Vec<f64>,
     pub max_real_eigenvalue: f64,
     pub interrupted: bool,
     pub peaks: Vec<OutputPeak>,
@@ -104,6 +112,7 @@ impl CaseRow {
             name: case.name.clone(),
             value: case.value,
             folder: case.name.clone(),
+            values: case.values.clone(),
             max_real_eigenvalue: result.max_real_eigenvalue,
             interrupted: result.interrupted,
             peaks,

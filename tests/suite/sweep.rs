@@ -332,3 +332,120 @@ fn shards_and_case_names() {
     assert!(stderr.contains("--shard"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `[sweep.grid]`: the Cartesian product in the order written (last parameter fastest), each
+/// case the one-parameter case with every value set; the CLI writes one folder per case and a
+/// summary with one column per parameter.
+#[test]
+fn a_grid_is_the_cartesian_product_in_the_order_written() {
+    let file = Path::new("grid.toml");
+    let text = swept("[grid]\n\"gust.gradient\" = [9, 40]\n\"gust.sign\" = [1, -1]");
+    let s = sweep::parse(&text, file).unwrap().unwrap();
+    assert_eq!(s.parameters, ["gust.gradient", "gust.sign"]);
+    let names: Vec<&str> = s.cases.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "gust.gradient=9__gust.sign=1",
+            "gust.gradient=9__gust.sign=-1",
+            "gust.gradient=40__gust.sign=1",
+            "gust.gradient=40__gust.sign=-1"
+        ]
+    );
+    assert_eq!(s.cases[3].values, [40.0, -1.0]);
+    // Each case is the scenario with both values written in.
+    let (one, _) = sweep::with_values(
+        &section().text(),
+        file,
+        &[("gust.gradient".into(), 40.0), ("gust.sign".into(), -1.0)],
+    )
+    .unwrap();
+    let by_hand = doublet::input::parse(&one, file).unwrap();
+    assert_eq!(
+        format!("{:?}", by_hand.run.as_ref().unwrap().gust),
+        format!("{:?}", s.cases[3].case.run.as_ref().unwrap().gust)
+    );
+    // The order written, not sorted: sign first varies slowest.
+    let text = swept("[grid]\n\"gust.sign\" = [1, -1]\n\"gust.gradient\" = [9, 40]");
+    let s = sweep::parse(&text, file).unwrap().unwrap();
+    assert_eq!(s.cases[1].name, "gust.sign=1__gust.gradient=40");
+
+    let dir = common::temp_dir("sweep", "grid");
+    let path = dir.join("grid.toml");
+    std::fs::write(
+        &path,
+        swept("[grid]\n\"gust.gradient\" = [9, 40]\n\"gust.sign\" = [1, -1]"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    run_ok(&path, &out, &[]);
+    let csv = std::fs::read_to_string(out.join("sweep_summary.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("index,case,gust.gradient,gust.sign,"),
+        "{csv}"
+    );
+    assert!(
+        lines
+            .nth(1)
+            .unwrap()
+            .starts_with("1,gust.gradient=9__gust.sign=-1,9,-1,"),
+        "{csv}"
+    );
+    let summary = common::read_json(&out.join("sweep_summary.json"));
+    assert_eq!(summary["parameters"][1], "gust.sign");
+    assert_eq!(summary["cases_run"], 4);
+    // A downward gust mirrors the upward one: the same peaks |value|.
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    let peaks = |r: &[&str]| r[4..r.len() - 1].join(",");
+    assert_eq!(peaks(&rows[0]), peaks(&rows[1]));
+    for case in [
+        "gust.gradient=9__gust.sign=1",
+        "gust.gradient=40__gust.sign=-1",
+    ] {
+        assert!(out.join(case).join("summary.json").is_file(), "{case}");
+    }
+}
+
+#[test]
+fn bad_grids_are_clear_errors() {
+    let m = sweep_error("[grid]");
+    assert!(m.contains("`sweep.grid`") && m.contains("is empty"), "{m}");
+    let m = sweep_error("[grid]\n\"gust.length\" = [9]");
+    assert!(
+        m.contains("`sweep.grid.\"gust.length\"`") && m.contains("unknown parameter"),
+        "{m}"
+    );
+    let m = sweep_error("[grid]\n\"gust.gradient\" = []");
+    assert!(
+        m.contains("`sweep.grid.\"gust.gradient\"`") && m.contains("empty"),
+        "{m}"
+    );
+    let m = sweep_error("[grid]\n\"gust.gradient\" = 9");
+    assert!(m.contains("list of numbers"), "{m}");
+    let m = sweep_error("[grid]\n\"gust.gradient\" = [9, 500]");
+    assert!(
+        m.contains("`sweep.grid.\"gust.gradient\"[1]`") && m.contains("out of range"),
+        "{m}"
+    );
+    let m = sweep_error("parameter = \"gust.gradient\"\nvalues = [9]\n[grid]\n\"gust.sign\" = [1]");
+    assert!(m.contains("`sweep.grid`") && m.contains("not both"), "{m}");
+    let m = sweep_error("[grid]\n\"flow.mach\" = [0.3]\n\"flight.altitude\" = [0, 1000]");
+    assert!(
+        m.contains("`sweep.grid.\"flow.mach\"`") && m.contains("contradicts \"flight.altitude\""),
+        "{m}"
+    );
+    let m = sweep_error("values = [9]");
+    assert!(
+        m.contains("`sweep.parameter`") && m.contains("missing"),
+        "{m}"
+    );
+}
