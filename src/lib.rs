@@ -81,6 +81,7 @@
 //!     commands: Vec::new(),
 //!     feedback: None,
 //!     log: LogSettings { wing: false, wing_frame_rate: 30.0 },
+//!     files: Default::default(),
 //! });
 //!
 //! // GAF over k, Roger's fit, the state space, the time simulation: stage by stage.

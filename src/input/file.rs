@@ -40,6 +40,8 @@ pub struct ScenarioFile {
     pub feedback: Option<FeedbackInput>,
     /// What the run logs hold beyond the signals ([`crate::log`]).
     pub log: Option<LogInput>,
+    /// Which files a run writes.
+    pub output: Option<OutputInput>,
     /// A parameter sweep of `doublet run`, checked and expanded by [`crate::input::sweep`]; the
     /// scenario itself is validated without it.
     pub sweep: Option<toml::Value>,
@@ -110,6 +112,14 @@ pub struct LogInput {
     pub wing: Option<bool>,
     /// Wing frames per second of simulated time (default [`crate::pipeline::DEFAULT_WING_FRAME_RATE`]).
     pub wing_frame_rate: Option<f64>,
+}
+
+/// `[output]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputInput {
+    /// The files a run writes ([`crate::pipeline::OutputFiles::NAMES`]); default all.
+    pub files: Option<Vec<String>>,
 }
 
 /// `[feedback]`.

@@ -3,14 +3,14 @@
 
 use std::path::Path;
 
-use crate::pipeline::{DEFAULT_WING_FRAME_RATE, LogSettings, RunSetup};
+use crate::pipeline::{DEFAULT_WING_FRAME_RATE, LogSettings, OutputFiles, RunSetup};
 use crate::sim::command::{Command, CommandError, CommandInput};
 use crate::sim::gust::{Gust, GustInput};
 use crate::statespace::Plant;
 use crate::statespace::feedback::GainFile;
 use crate::statespace::{Actuator, Flight};
 
-use super::file::{LogInput, ScenarioFile};
+use super::file::{LogInput, OutputInput, ScenarioFile};
 use super::{Checked, MAX_TIME_STEPS, Validator};
 
 impl Validator<'_> {
@@ -57,6 +57,7 @@ impl Validator<'_> {
             || !input.command.is_empty()
             || input.feedback.is_some()
             || input.log.is_some()
+            || input.output.is_some()
             || input.sweep.is_some();
         if !asks_for_run {
             return Ok((
@@ -97,6 +98,7 @@ impl Validator<'_> {
             None => None,
         };
         let log = self.log(input.log.as_ref(), time_step)?;
+        let files = self.output_files(input.output.as_ref())?;
         let run = RunSetup {
             flight: Flight {
                 airspeed,
@@ -110,6 +112,7 @@ impl Validator<'_> {
             commands,
             feedback,
             log,
+            files,
         };
         Ok((Some(density), Some(run), None))
     }
@@ -228,6 +231,48 @@ impl Validator<'_> {
             wing,
             wing_frame_rate: rate,
         })
+    }
+
+    /// `[output] files`: names from [`OutputFiles::NAMES`], each once; default all.
+    pub(super) fn output_files(&self, input: Option<&OutputInput>) -> Checked<OutputFiles> {
+        let Some(names) = input.and_then(|o| o.files.as_ref()) else {
+            return Ok(OutputFiles::ALL);
+        };
+        let mut files = OutputFiles {
+            summary: false,
+            csv: false,
+            mcap: false,
+            rrd: false,
+            svg: false,
+        };
+        for (i, name) in names.iter().enumerate() {
+            let key = format!("output.files[{i}]");
+            let flag = match name.as_str() {
+                "summary" => &mut files.summary,
+                "csv" => &mut files.csv,
+                "mcap" => &mut files.mcap,
+                "rrd" => &mut files.rrd,
+                "svg" => &mut files.svg,
+                other => {
+                    return Err(self.error(
+                        &key,
+                        format!(
+                            "unknown file kind `{other}`; allowed: {}",
+                            OutputFiles::NAMES
+                                .iter()
+                                .map(|n| format!("\"{n}\""))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    ));
+                }
+            };
+            if *flag {
+                return Err(self.error(&key, format!("`{name}` is listed twice; list each once")));
+            }
+            *flag = true;
+        }
+        Ok(files)
     }
 
     /// `[[command]]`: `surface` names an actuated control surface, the other keys are the

@@ -26,7 +26,7 @@ use serde_json::{Map, Value, json};
 use crate::files::{OutputError, write_atomic};
 use crate::output::fit::file_part;
 use crate::pipeline::Case;
-use crate::pipeline::RunResult;
+use crate::pipeline::{OutputFiles, RunResult};
 use crate::plot::{Figure, Series};
 use crate::rfa;
 use crate::sim::gust::Gust;
@@ -237,7 +237,8 @@ fn write_plots(dir: &Path, case: &Case, result: &RunResult) -> Result<(), Output
 
 /// Writes model.json, timeseries.csv, states.csv, summary.json, run.mcap, run.rrd (cargo
 /// feature `rerun`, [`crate::log::rerun`]) ([`crate::log::mcap`]) and the
-/// response plots to `dir`.
+/// response plots to `dir`, as far as the case's `[output] files` ask
+/// ([`crate::pipeline::OutputFiles`]).
 pub fn write_files(
     dir: &Path,
     case: &Case,
@@ -256,21 +257,33 @@ pub fn write_files_to(
     spawn: bool,
 ) -> Result<Vec<String>, OutputError> {
     let mut warnings = Vec::new();
+    let files = case.run.as_ref().map_or(OutputFiles::ALL, |r| r.files);
     let model = serde_json::to_string_pretty(&model_json(case, result))?;
-    write_atomic(&dir.join("model.json"), model.as_bytes())?;
-    write_atomic(
-        &dir.join("timeseries.csv"),
-        timeseries_csv(result).as_bytes(),
-    )?;
-    write_atomic(&dir.join("states.csv"), states_csv(result).as_bytes())?;
-    write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary_json(case, result))?.as_bytes(),
-    )?;
-    let wing = crate::log::wing::frames(case, result)?;
-    crate::log::mcap::write_mcap(&dir.join("run.mcap"), case, result, wing.as_ref(), &model)?;
+    if files.summary {
+        write_atomic(&dir.join("model.json"), model.as_bytes())?;
+        write_atomic(
+            &dir.join("summary.json"),
+            serde_json::to_string_pretty(&summary_json(case, result))?.as_bytes(),
+        )?;
+    }
+    if files.csv {
+        write_atomic(
+            &dir.join("timeseries.csv"),
+            timeseries_csv(result).as_bytes(),
+        )?;
+        write_atomic(&dir.join("states.csv"), states_csv(result).as_bytes())?;
+    }
+    // The wing frames feed the two logs only.
+    let wing = if files.mcap || files.rrd || spawn {
+        crate::log::wing::frames(case, result)?
+    } else {
+        None
+    };
+    if files.mcap {
+        crate::log::mcap::write_mcap(&dir.join("run.mcap"), case, result, wing.as_ref(), &model)?;
+    }
     #[cfg(feature = "rerun")]
-    {
+    if files.rrd || spawn {
         use crate::log::rerun::{RerunTarget, record};
         let file = RerunTarget::File(dir.join("run.rrd"));
         let streamed = spawn
@@ -296,7 +309,9 @@ pub fn write_files_to(
     }
     // The plots are a convenience: a failure (e.g. a diverged, non-finite response) is
     // reported but does not fail the run, whose data files are written.
-    if let Err(e) = write_plots(dir, case, result) {
+    if files.svg
+        && let Err(e) = write_plots(dir, case, result)
+    {
         warnings.push(format!("plots not written: {e:#}"));
     }
     Ok(warnings)

@@ -47,6 +47,39 @@ pub struct LogSettings {
     pub wing_frame_rate: f64,
 }
 
+/// Which files a run writes (`[output] files`): `summary` (summary.json, model.json), `csv`
+/// (timeseries.csv, states.csv), `mcap` (run.mcap), `rrd` (run.rrd, with the `rerun` cargo
+/// feature), `svg` (the response plots). All by default; a campaign of thousands of cases
+/// wants `["summary"]` (the sweep summary is written in any case).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OutputFiles {
+    pub summary: bool,
+    pub csv: bool,
+    pub mcap: bool,
+    pub rrd: bool,
+    pub svg: bool,
+}
+
+impl OutputFiles {
+    /// The names `[output] files` accepts, in this order.
+    pub const NAMES: [&'static str; 5] = ["summary", "csv", "mcap", "rrd", "svg"];
+
+    /// Every file.
+    pub const ALL: OutputFiles = OutputFiles {
+        summary: true,
+        csv: true,
+        mcap: true,
+        rrd: true,
+        svg: true,
+    };
+}
+
+impl Default for OutputFiles {
+    fn default() -> Self {
+        OutputFiles::ALL
+    }
+}
+
 /// What a time simulation needs besides the plant (in the case's units).
 #[derive(Debug, Clone)]
 pub struct RunSetup {
@@ -60,6 +93,8 @@ pub struct RunSetup {
     /// The feedback gains (names resolved against the model at run time).
     pub feedback: Option<GainFile>,
     pub log: LogSettings,
+    /// The files the run writes.
+    pub files: OutputFiles,
 }
 
 /// A validated case: the aerodynamic model and, as far as given, the structure, flight

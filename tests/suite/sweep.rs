@@ -449,3 +449,73 @@ fn bad_grids_are_clear_errors() {
         "{m}"
     );
 }
+
+/// `[output] files`: a campaign writes only what it asks for in each case folder (the sweep
+/// summary always); the files it writes are those of a full run; bad names are named errors.
+#[test]
+fn output_files_choose_what_each_case_writes() {
+    let dir = common::temp_dir("sweep", "files");
+    let path = dir.join("files.toml");
+    std::fs::write(
+        &path,
+        section()
+            .add_table("output", "files = [\"summary\"]")
+            .add_table("sweep", "parameter = \"gust.gradient\"\nvalues = [9, 40]")
+            .text(),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    run_ok(&path, &out, &[]);
+    let mut written: Vec<String> = std::fs::read_dir(out.join("gust.gradient=9"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    written.sort();
+    assert_eq!(written, ["model.json", "summary.json"]);
+    assert!(out.join("sweep_summary.csv").is_file() && out.join("sweep_summary.json").is_file());
+    // The same summary.json as a run that writes everything (but for the file it names).
+    let full = dir.join("full.toml");
+    std::fs::write(&full, section().set("gust.gradient", 9.0).text()).unwrap();
+    run_ok(&full, &dir.join("full"), &[]);
+    let without_file = |path: &Path| {
+        let mut v = common::read_json(path);
+        v.as_object_mut().unwrap().remove("file");
+        v
+    };
+    assert_eq!(
+        without_file(&dir.join("full/summary.json")),
+        without_file(&out.join("gust.gradient=9/summary.json"))
+    );
+    assert!(dir.join("full/run.mcap").is_file() && dir.join("full/timeseries.csv").is_file());
+
+    let csv_only = dir.join("csv.toml");
+    std::fs::write(
+        &csv_only,
+        section()
+            .add_table("output", "files = [\"csv\", \"mcap\"]")
+            .text(),
+    )
+    .unwrap();
+    run_ok(&csv_only, &dir.join("csv"), &[]);
+    assert!(dir.join("csv/timeseries.csv").is_file() && dir.join("csv/run.mcap").is_file());
+    assert!(!dir.join("csv/summary.json").exists() && !dir.join("csv/run.rrd").exists());
+
+    for (files, says) in [
+        (
+            "[\"summary\", \"pdf\"]",
+            "`output.files[1]`: unknown file kind `pdf`; allowed: \"summary\"",
+        ),
+        (
+            "[\"csv\", \"csv\"]",
+            "`output.files[1]`: `csv` is listed twice",
+        ),
+    ] {
+        let text = section()
+            .add_table("output", &format!("files = {files}"))
+            .text();
+        let e = doublet::input::parse(&text, Path::new("f.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(says), "{e}");
+    }
+}
