@@ -50,6 +50,7 @@ pub fn command(
         &sweep.name,
         &sweep.file.display().to_string(),
         &sweep.parameters,
+        &sweep.scenario_hash,
         sweep.cases.len(),
         shard,
         &run.rows,

@@ -239,6 +239,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
         parameter: parameters.join(","),
         parameters,
         cases,
+        scenario_hash: format!("{:08x}", crc32fast::hash(text.as_bytes())),
     }))
 }
 

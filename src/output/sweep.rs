@@ -54,6 +54,7 @@ pub fn summary_json(
     scenario: &str,
     file: &str,
     parameters: &[String],
+    scenario_hash: &str,
     cases_total: usize,
     shard: Option<Shard>,
     rows: &[CaseRow],
@@ -82,6 +83,8 @@ pub fn summary_json(
         "file": file,
         "parameter": parameters.join(","),
         "parameters": parameters,
+        "scenario_hash": scenario_hash,
+        "doublet_version": env!("CARGO_PKG_VERSION"),
         "cases_total": cases_total,
         "cases_run": rows.len(),
         "shard": shard.map(|s| json!({"index": s.index, "count": s.count})),
@@ -216,7 +219,7 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
         )));
     }
     let mut rows: Vec<CaseRow> = Vec::new();
-    let mut head: Option<(String, String, String, usize, usize)> = None;
+    let mut head: Option<(String, String, String, usize, usize, String, String)> = None;
     let mut shards = HashSet::new();
     for p in &parts {
         let path = dir.join(p);
@@ -239,9 +242,24 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
                 .unwrap_or_else(|| v["parameter"].as_str().unwrap_or("").to_string()),
             v["cases_total"].as_u64().unwrap_or(0) as usize,
             v["shard"]["count"].as_u64().unwrap_or(0) as usize,
+            v["scenario_hash"].as_str().unwrap_or("").to_string(),
+            v["doublet_version"].as_str().unwrap_or("").to_string(),
         );
         match &head {
             None => head = Some(this.clone()),
+            Some(h) if (h.5.as_str(), h.6.as_str()) != (this.5.as_str(), this.6.as_str()) => {
+                return Err(merge_error(format!(
+                    "{}: made from another scenario text or doublet version (scenario hash {}, \
+                     doublet {}) than {} (scenario hash {}, doublet {}); run every shard of the \
+                     sweep from the same file with the same doublet",
+                    path.display(),
+                    this.5,
+                    this.6,
+                    parts[0],
+                    h.5,
+                    h.6
+                )));
+            }
             Some(h) if *h != this => {
                 return Err(merge_error(format!(
                     "{}: another sweep or shard count (scenario {}, parameter {}, {} cases, n = {}) \
@@ -265,7 +283,7 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
             .map_err(|e| merge_error(format!("{}: `cases`: {e}", path.display())))?;
         rows.extend(cases);
     }
-    let (scenario, file, parameter, total, count) = head.expect("at least one part");
+    let (scenario, file, parameter, total, count, hash, _) = head.expect("at least one part");
     let missing_shards: Vec<String> = (0..count)
         .filter(|i| !shards.contains(i))
         .map(|i| format!("{i}/{count}"))
@@ -294,7 +312,7 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
         )));
     }
     let parameters: Vec<String> = parameter.split(',').map(str::to_string).collect();
-    let summary = summary_json(&scenario, &file, &parameters, total, None, &rows);
+    let summary = summary_json(&scenario, &file, &parameters, &hash, total, None, &rows);
     write_summary(dir, "sweep_summary", &summary, &rows)?;
     Ok(summary)
 }

@@ -39,6 +39,9 @@ pub struct Sweep {
     pub parameter: String,
     pub parameters: Vec<String>,
     pub cases: Vec<SweepCase>,
+    /// CRC-32 (hex) of the scenario text: shards of one sweep carry the same, and
+    /// `sweep-summary` refuses to merge others.
+    pub scenario_hash: String,
 }
 
 /// `--shard i/n`: run the cases with index ≡ i (mod n).

@@ -519,3 +519,38 @@ fn output_files_choose_what_each_case_writes() {
         assert!(e.contains(says), "{e}");
     }
 }
+
+/// `sweep-summary` refuses shards made from another scenario text (its CRC-32 in every shard
+/// summary, with the doublet version).
+#[test]
+fn shards_of_another_scenario_text_are_refused() {
+    let dir = common::temp_dir("sweep", "hash");
+    let body = "parameter = \"gust.gradient\"\nvalues = [9, 40]";
+    let a = dir.join("a.toml");
+    let b = dir.join("b.toml");
+    std::fs::write(&a, section().add_table("sweep", body).text()).unwrap();
+    std::fs::write(
+        &b,
+        section()
+            .set("simulation.duration", 0.3)
+            .add_table("sweep", body)
+            .text(),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    run_ok(&a, &out, &["--shard", "0/2"]);
+    run_ok(&b, &out, &["--shard", "1/2"]);
+    let shard = common::read_json(&out.join("sweep_summary.shard-0-of-2.json"));
+    assert_eq!(shard["scenario_hash"].as_str().unwrap().len(), 8, "{shard}");
+    assert_eq!(shard["doublet_version"], env!("CARGO_PKG_VERSION"));
+    let (ok, _, stderr) = doublet(&["sweep-summary", out.to_str().unwrap()]);
+    assert!(!ok, "merged shards of two scenario texts");
+    assert!(
+        stderr.contains("another scenario text or doublet version"),
+        "{stderr}"
+    );
+    // The same text merges.
+    run_ok(&a, &out, &["--shard", "1/2"]);
+    let (ok, _, stderr) = doublet(&["sweep-summary", out.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+}
