@@ -6,20 +6,22 @@ with the Python package, the peaks gathered into one envelope table.
         --workers 2 --out logs/dask_envelope
     python3 examples/dask/run_cases.py SCENARIO --scheduler tcp://HOST:8786 --out DIR
 
-The cases are the scenario's [sweep] values (parameter, values), each made by
-`doublet.load(SCENARIO).with_values({parameter: value})` on the worker that runs it (a
-`doublet.Case` stays on its worker: only the file name, the parameter and the value travel).
+The cases are the scenario's [sweep] values (parameter, values), or the Cartesian product of
+its [sweep.grid] in the order written (the last parameter fastest), each made by
+`doublet.load(SCENARIO).with_values({parameter: value, ..})` on the worker that runs it (a
+`doublet.Case` stays on its worker: only the file name and the values travel).
 Without --scheduler a LocalCluster of --workers processes runs them here; with it the same
 script runs on a real cluster (every worker needs the package and the scenario file at the
 same path, e.g. a shared filesystem).
 
 Writes DIR/envelope.csv in the format of `doublet run`'s sweep_summary.csv (index, case,
-parameter value, the peak |value| of every output, and the outputs each row is the critical
+the parameter values, the peak |value| of every output, and the outputs each row is the critical
 case of), so the two are equal byte for byte: the cases are the same validated scenarios run
 by the same library. Needs numpy, dask[distributed] and the package (pip install ./python).
 """
 
 import argparse
+import itertools
 import os
 import sys
 from pathlib import Path
@@ -52,17 +54,19 @@ def case_name(parameter, value):
     return "".join(c if c.isascii() and (c.isalnum() or c in ".-_=") else "_" for c in name)
 
 
-def run_case(scenario, parameter, value):
-    """One case on a worker: (output names in model order, peak |value| of each)."""
+def run_case(scenario, values):
+    """One case on a worker, `values` {parameter: value}: (output names in model order, peak
+    |value| of each)."""
     import doublet
 
-    result = doublet.load(scenario).with_values({parameter: value}).run()
+    result = doublet.load(scenario).with_values(values).run()
     names = list(result["outputs"])
     return names, [float(np.max(np.abs(result["outputs"][n]), initial=0.0)) for n in names]
 
 
-def envelope_csv(parameter, values, results):
-    """sweep_summary.csv's content from the cases' peaks (src/output/sweep.rs, summary_csv)."""
+def envelope_csv(parameters, cases, results):
+    """sweep_summary.csv's content from the cases' peaks (src/output/sweep.rs, summary_csv);
+    `cases`: one tuple of values per case, in `parameters` order."""
     outputs = []
     for names, _ in results:
         outputs += [n for n in names if n not in outputs]
@@ -77,9 +81,10 @@ def envelope_csv(parameter, values, results):
 
     overall = next((o for o in CRITICAL_OUTPUTS if o in outputs), outputs[0] if outputs else None)
     critical_of = {o: critical(o) for o in outputs}
-    lines = [",".join(["index", "case", parameter, *outputs, "critical_for"])]
-    for i, (value, row) in enumerate(zip(values, peaks)):
-        cells = [str(i), case_name(parameter, value), rust_display(value)]
+    lines = [",".join(["index", "case", *parameters, *outputs, "critical_for"])]
+    for i, (values, row) in enumerate(zip(cases, peaks)):
+        name = "__".join(case_name(p, v) for p, v in zip(parameters, values))
+        cells = [str(i), name, *(rust_display(v) for v in values)]
         cells += [rust_scientific(row[o]) if o in row else "" for o in outputs]
         tags = (["overall"] if overall is not None and critical_of[overall] == i else [])
         tags += [o for o in outputs if critical_of[o] == i]
@@ -99,8 +104,13 @@ def main():
     with open(scenario, "rb") as f:
         sweep = tomllib.load(f).get("sweep")
     if not sweep:
-        sys.exit(f"run_cases: {scenario} has no [sweep] table (parameter, values)")
-    parameter, values = sweep["parameter"], [float(v) for v in sweep["values"]]
+        sys.exit(f"run_cases: {scenario} has no [sweep] table (parameter, values, or grid)")
+    if "grid" in sweep:
+        parameters = list(sweep["grid"])
+        axes = [[float(v) for v in sweep["grid"][p]] for p in parameters]
+    else:
+        parameters, axes = [sweep["parameter"]], [[float(v) for v in sweep["values"]]]
+    cases = list(itertools.product(*axes))
 
     from dask.distributed import Client, LocalCluster
 
@@ -112,8 +122,8 @@ def main():
                                dashboard_address=None)
         client = Client(cluster)
     try:
-        futures = client.map(run_case, [scenario] * len(values), [parameter] * len(values),
-                             values, pure=False)
+        futures = client.map(run_case, [scenario] * len(cases),
+                             [dict(zip(parameters, c)) for c in cases], pure=False)
         results = client.gather(futures)
         workers = {w for f in futures for w in client.who_has(f).get(f.key, ())}
     finally:
@@ -122,11 +132,11 @@ def main():
             cluster.close()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    table = envelope_csv(parameter, values, results)
+    table = envelope_csv(parameters, cases, results)
     tmp = out / "envelope.csv.tmp"
     tmp.write_text(table)
     tmp.replace(out / "envelope.csv")
-    print(f"run_cases: {len(values)} cases of {parameter} on {len(workers)} worker(s); "
+    print(f"run_cases: {len(cases)} cases of {','.join(parameters)} on {len(workers)} worker(s); "
           f"wrote {out / 'envelope.csv'}")
 
 
