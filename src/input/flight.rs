@@ -92,7 +92,7 @@ impl Validator<'_> {
             }
             given * air.speed_of_sound
         } else {
-            if !(given > 0.0) {
+            if given <= 0.0 {
                 return Err(self.error(
                     key,
                     format!("must be > 0 ({}, EAS), got {given}", self.units.speed()),
@@ -102,7 +102,7 @@ impl Validator<'_> {
             given * metre * (RHO0 / air.density).sqrt()
         };
         let mach = airspeed_si / air.speed_of_sound;
-        if !(mach < 1.0) {
+        if mach >= 1.0 {
             return Err(self.error(
                 key,
                 format!(

@@ -392,19 +392,7 @@ impl Gust {
 }
 
 /// The keys each kind accepts (besides `kind`).
-const KEYS_DISCRETE: &[&str] = &[
-    "gradient",
-    "amplitude",
-    "altitude",
-    "alleviation_factor",
-    "max_landing_weight",
-    "max_takeoff_weight",
-    "max_zero_fuel_weight",
-    "max_operating_altitude",
-    "density_ratio",
-    "sign",
-];
-/// The keys of KEYS_DISCRETE that only feed the CS-25 design velocity.
+/// The keys of a one_minus_cosine gust that only feed the CS-25 design velocity.
 const KEYS_CS25: &[&str] = &[
     "altitude",
     "alleviation_factor",
@@ -414,6 +402,8 @@ const KEYS_CS25: &[&str] = &[
     "max_operating_altitude",
     "density_ratio",
 ];
+/// A one_minus_cosine gust's keys: these, [`KEYS_CS25`], then `sign`.
+const KEYS_DISCRETE_OWN: &[&str] = &["gradient", "amplitude"];
 const KEYS_SHARP: &[&str] = &["amplitude", "ramp", "sign"];
 const KEYS_CONTINUOUS: &[&str] = &["intensity", "scale", "seed"];
 
@@ -471,10 +461,11 @@ impl GustInput {
     /// Checks the keys and values and returns the gust; `key` is the table's path (e.g.
     /// "gust"), and an error names the offending key as `key.name`.
     pub fn validate(&self, key: &str) -> Result<Gust, KeyError> {
+        let discrete_keys = [KEYS_DISCRETE_OWN, KEYS_CS25, &["sign"]].concat();
         super::kind_keys(
             "gust",
             &[
-                ("one_minus_cosine", KEYS_DISCRETE),
+                ("one_minus_cosine", &discrete_keys),
                 ("sharp_edged", KEYS_SHARP),
                 ("von_karman", KEYS_CONTINUOUS),
                 ("dryden", KEYS_CONTINUOUS),

@@ -533,27 +533,23 @@ fn e_step(
     c: usize,
 ) -> Result<(Vec<[f64; 3]>, Vec<f64>), SolveFailure> {
     let entries: Vec<(usize, usize)> = fitted.iter().map(|&r| (r, c)).collect();
-    let g: Vec<Vec<Complex64>> = data
-        .samples
-        .k
-        .iter()
-        .map(|&k| lag_terms(k, &fit.lags))
-        .collect();
-    let m = fit.lags.len();
-    data.solve_block(
-        &entries,
-        m,
-        &|i, l| {
-            let r = entries[i].0;
-            (0..m).map(|j| g[l][j] * fit.d[(r, j)]).collect()
-        },
-        &|i| (0..m).map(|j| fit.d[(entries[i].0, j)]).collect(),
-    )
+    step(data, fit, &entries, &|i, j| fit.d[(entries[i].0, j)])
 }
 
 /// D step of row r: its A on every column and D_r:, with E fixed.
 fn d_step(data: &Data, fit: &Partial, r: usize) -> Result<(Vec<[f64; 3]>, Vec<f64>), SolveFailure> {
     let entries: Vec<(usize, usize)> = (0..data.samples.columns.len()).map(|c| (r, c)).collect();
+    step(data, fit, &entries, &|i, j| fit.e[(j, entries[i].1)])
+}
+
+/// One alternating step over `entries`, `fixed(i, j)` the held factor of lag j's term in entry
+/// i (D_rj in an E step, E_jc in a D step): the term is g_j(k) fixed(i, j) times the unknown.
+fn step(
+    data: &Data,
+    fit: &Partial,
+    entries: &[(usize, usize)],
+    fixed: &dyn Fn(usize, usize) -> f64,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), SolveFailure> {
     let g: Vec<Vec<Complex64>> = data
         .samples
         .k
@@ -562,13 +558,10 @@ fn d_step(data: &Data, fit: &Partial, r: usize) -> Result<(Vec<[f64; 3]>, Vec<f6
         .collect();
     let m = fit.lags.len();
     data.solve_block(
-        &entries,
+        entries,
         m,
-        &|i, l| {
-            let c = entries[i].1;
-            (0..m).map(|j| g[l][j] * fit.e[(j, c)]).collect()
-        },
-        &|i| (0..m).map(|j| fit.e[(j, entries[i].1)]).collect(),
+        &|i, l| (0..m).map(|j| g[l][j] * fixed(i, j)).collect(),
+        &|i| (0..m).map(|j| fixed(i, j)).collect(),
     )
 }
 
