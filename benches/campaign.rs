@@ -85,7 +85,11 @@ fn campaign(text: &str, dir: &Path) -> [Duration; 6] {
     );
     write_summary(dir, "sweep_summary", &summary, &out.rows).unwrap();
     let end = Instant::now();
-    let started = phases.cases_started.lock().unwrap().expect("the case loop ran");
+    let started = phases
+        .cases_started
+        .lock()
+        .unwrap()
+        .expect("the case loop ran");
     [
         expanded - begin,
         started - expanded,
@@ -108,7 +112,9 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
 
     // Baseline: one plain run of the first case (fit included) and its time loop alone.
-    let sweep = sweep::parse(&text, &dir.join("campaign.toml")).unwrap().unwrap();
+    let sweep = sweep::parse(&text, &dir.join("campaign.toml"))
+        .unwrap()
+        .unwrap();
     let first = &sweep.cases[0].case;
     let stop = AtomicBool::new(false);
     let mut single = Vec::new();

@@ -7,6 +7,7 @@ mod common;
 mod bad_input;
 mod dask_example;
 mod determinism;
+mod distributed;
 mod export;
 mod flight_point;
 mod flutter;
