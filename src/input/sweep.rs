@@ -282,10 +282,18 @@ fn axes(file: &Path, input: SweepInput) -> Result<Axes, InputError> {
     };
     let nonempty = |key: &str, values: &[f64]| {
         if values.is_empty() {
-            Err(invalid(file, key, "is empty; list at least one value"))
-        } else {
-            Ok(())
+            return Err(invalid(file, key, "is empty; list at least one value"));
         }
+        for (i, v) in values.iter().enumerate() {
+            if values[..i].contains(v) {
+                return Err(invalid(
+                    file,
+                    &format!("{key}[{i}]"),
+                    format!("{v} repeats an earlier value; list each value once"),
+                ));
+            }
+        }
+        Ok(())
     };
     match (input.parameter, input.values, input.grid) {
         (Some(parameter), Some(values), None) => {

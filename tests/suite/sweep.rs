@@ -443,6 +443,11 @@ fn bad_grids_are_clear_errors() {
         m.contains("`sweep.grid.\"flow.mach\"`") && m.contains("contradicts \"flight.altitude\""),
         "{m}"
     );
+    let m = sweep_error("[grid]\n\"gust.gradient\" = [9]\n\"gust.sign\" = [1, -1, 1]");
+    assert!(
+        m.contains("`sweep.grid.\"gust.sign\"[2]`") && m.contains("repeats"),
+        "{m}"
+    );
     let m = sweep_error("values = [9]");
     assert!(
         m.contains("`sweep.parameter`") && m.contains("missing"),
