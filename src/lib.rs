@@ -107,6 +107,7 @@ pub mod input;
 pub mod kernel;
 pub mod key_error;
 pub mod log;
+pub mod nastran;
 pub mod numerics;
 pub mod output;
 pub mod pipeline;
