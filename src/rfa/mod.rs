@@ -137,8 +137,8 @@ pub struct Fit {
 
 impl Fit {
     /// A fit of `samples` with these coefficients and nothing else yet (no lags, errors,
-    /// warnings): the constructors below fill in the rest.
-    fn unmeasured(
+    /// warnings): the constructors below fill in the rest (and tests build fits with it).
+    pub(crate) fn unmeasured(
         samples: Samples,
         settings: RfaSettings,
         coefficients: Vec<Vec<Vec<f64>>>,

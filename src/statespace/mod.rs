@@ -695,7 +695,6 @@ impl StateSpace {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rfa::accuracy::ErrorSummary;
     use crate::rfa::{RfaSettings, Samples};
     use crate::structure::ModeShape;
 
@@ -716,29 +715,16 @@ mod tests {
         };
         let mut coefficients = vec![vec![vec![0.0; 3]; columns.len()]];
         coefficients[0][0][2] = a2;
-        let fit = Fit {
-            samples: Samples {
-                k: vec![0.0],
-                rows: vec!["h".into()],
-                columns: columns.iter().map(|c| c.to_string()).collect(),
-                gust: columns.iter().map(|c| *c == GUST_COLUMN).collect(),
-                n_mode_rows: 1,
-                q: Vec::new(),
-                warnings: Vec::new(),
-            },
-            settings: RfaSettings::default(),
-            lags: Vec::new(),
-            gust_lags: None,
-            coefficients,
-            errors: Vec::new(),
-            overall: ErrorSummary::default(),
-            motion_error: None,
-            gust_error: None,
-            optimizations: Vec::new(),
+        let samples = Samples {
+            k: vec![0.0],
+            rows: vec!["h".into()],
+            columns: columns.iter().map(|c| c.to_string()).collect(),
+            gust: columns.iter().map(|c| *c == GUST_COLUMN).collect(),
+            n_mode_rows: 1,
+            q: Vec::new(),
             warnings: Vec::new(),
-            pressure: None,
-            minimum_state: None,
         };
+        let fit = Fit::unmeasured(samples, RfaSettings::default(), coefficients);
         (structure, fit)
     }
 
