@@ -184,9 +184,8 @@ impl Reduced {
         a
     }
 
-    /// o(k_l) of entry (r, c).
-    fn offset(&self, exact_values: &DVector<f64>, l: usize) -> Complex64 {
-        let particular = &self.right_inverse * exact_values;
+    /// o(k_l) of an entry, from its M⁺ q* (`particular`).
+    fn offset(&self, particular: &DVector<f64>, l: usize) -> Complex64 {
         (0..self.n_poly)
             .map(|s| self.monomials[l][s] * particular[s])
             .sum()
@@ -249,14 +248,14 @@ pub(super) fn refine(
         .iter()
         .flat_map(|&r| (0..nc).map(move |c| (r, c)))
         .map(|(r, c)| {
-            let exact = reduced.exact_values(data, r, c);
+            let particular = &reduced.right_inverse * reduced.exact_values(data, r, c);
             Entry {
                 column: c,
                 weight: (0..data.samples.k.len())
                     .map(|l| data.weights[r][c] * data.k_weight(l))
                     .collect(),
                 target: (0..data.samples.k.len())
-                    .map(|l| data.samples.q[l][r][c] - reduced.offset(&exact, l))
+                    .map(|l| data.samples.q[l][r][c] - reduced.offset(&particular, l))
                     .collect(),
                 penalty: data.penalty_weight(r, c),
             }
@@ -361,20 +360,14 @@ pub(super) fn refine(
 /// is linear in them, so one undamped Newton step from anywhere reaches them.
 fn eliminate_rows(problem: &Problem, x: Unknowns) -> Unknowns {
     let normal = normal_equations(problem, &x);
-    let floor = 1e-15 * normal.largest_diagonal();
+    let floor = normal.floor();
     let rows = x
         .rows
         .iter()
-        .zip(normal.row_blocks.iter().zip(&normal.row_gradient))
-        .map(|(row, (block, gradient))| {
-            let mut damped = block.clone();
-            for v in 0..damped.nrows() {
-                damped[(v, v)] += floor;
-            }
-            match damped.cholesky() {
-                Some(c) => row - c.solve(gradient),
-                None => row.clone(),
-            }
+        .enumerate()
+        .map(|(i, row)| match normal.row_factor(i, floor) {
+            Some(c) => row - c.solve(&normal.row_gradient[i]),
+            None => row.clone(),
         })
         .collect();
     Unknowns { rows, e: x.e }
@@ -527,7 +520,26 @@ fn normal_equations(problem: &Problem, x: &Unknowns) -> NormalEquations {
     normal
 }
 
+/// Added to every diagonal (relative to the largest): keeps the blocks positive definite along
+/// the directions the objective does not see (the D S, S⁻¹ E scaling, an unused lag).
+const DIAGONAL_FLOOR: f64 = 1e-15;
+
 impl NormalEquations {
+    /// [`DIAGONAL_FLOOR`] times the largest diagonal.
+    fn floor(&self) -> f64 {
+        DIAGONAL_FLOOR * self.largest_diagonal()
+    }
+
+    /// The Cholesky factor of row block `i` with `floor` on its diagonal (rows are undamped:
+    /// they are re-solved exactly after each step).
+    fn row_factor(&self, i: usize, floor: f64) -> Option<nalgebra::Cholesky<f64, nalgebra::Dyn>> {
+        let mut block = self.row_blocks[i].clone();
+        for v in 0..block.nrows() {
+            block[(v, v)] += floor;
+        }
+        block.cholesky()
+    }
+
     fn largest_diagonal(&self) -> f64 {
         let rows = self
             .row_blocks
@@ -550,18 +562,14 @@ impl NormalEquations {
                 .view_mut((c * self.m, c * self.m), (self.m, self.m))
                 .copy_from(block);
         }
-        let floor = 1e-15 * self.largest_diagonal();
+        let floor = self.floor();
         for i in 0..ne {
             schur[(i, i)] += mu * schur[(i, i)].max(floor);
         }
         let mut rhs = -&self.e_gradient;
         let mut factors = Vec::with_capacity(self.row_blocks.len());
-        for (i, block) in self.row_blocks.iter().enumerate() {
-            let mut damped = block.clone();
-            for v in 0..damped.nrows() {
-                damped[(v, v)] += floor;
-            }
-            let cholesky = damped.cholesky()?;
+        for i in 0..self.row_blocks.len() {
+            let cholesky = self.row_factor(i, floor)?;
             // K⁻¹ H_xe and K⁻¹ g_x.
             let solved_coupling = cholesky.solve(&self.coupling[i]);
             let solved_gradient = cholesky.solve(&self.row_gradient[i]);
@@ -583,7 +591,7 @@ impl NormalEquations {
     /// The decrease the damped Gauss-Newton model promises for a step: δᵀ(μ δ - g) (with the
     /// objective |r|², g = Jᵀr; Madsen, Nielsen & Tingleff Eq. 3.14, doubled).
     fn predicted_decrease(&self, step: &Step, mu: f64) -> f64 {
-        let floor = 1e-15 * self.largest_diagonal();
+        let floor = self.floor();
         let m = self.m;
         let damped = |delta: f64, diagonal: f64| mu * diagonal.max(floor) * delta;
         let mut sum: f64 = (0..step.e.len())
