@@ -163,7 +163,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
         )
     })?;
     let sweep_axes = axes(file, input)?;
-    check_compatible(file, &sweep_axes.axes)?;
+    check_compatible(file, &sweep_axes.axes, &|p| format!("sweep.grid.\"{p}\""))?;
     for (i, (parameter, _)) in sweep_axes.axes.iter().enumerate() {
         // The one-parameter form names `sweep.parameter` for a missing target table.
         let key = if sweep_axes.grid {
@@ -354,7 +354,13 @@ fn axes(file: &Path, input: SweepInput) -> Result<Axes, InputError> {
 }
 
 /// Parameters of one grid that would set the same thing twice or contradict each other.
-fn check_compatible(file: &Path, axes: &[(&'static str, Vec<f64>)]) -> Result<(), InputError> {
+/// `key` names a parameter in the message (`sweep.grid."<p>"` in a file, the parameter itself
+/// for [`with_values`]).
+fn check_compatible(
+    file: &Path,
+    axes: &[(&'static str, Vec<f64>)],
+    key: &dyn Fn(&str) -> String,
+) -> Result<(), InputError> {
     let has = |p: &str| axes.iter().any(|(q, _)| *q == p);
     let flight_point = [
         "flight.altitude",
@@ -382,7 +388,7 @@ fn check_compatible(file: &Path, axes: &[(&'static str, Vec<f64>)]) -> Result<()
         if let Some(b) = others.iter().find(|b| has(a) && has(b)) {
             return Err(invalid(
                 file,
-                &format!("sweep.grid.\"{a}\""),
+                &key(a),
                 format!("contradicts \"{b}\" in the same grid: {why}"),
             ));
         }
@@ -403,19 +409,26 @@ pub fn with_values(
         message: e.to_string().trim_end().to_string(),
     })?;
     table.remove("sweep");
+    let mut axes = Vec::with_capacity(values.len());
     for (parameter, value) in values {
-        if !PARAMETERS.iter().any(|(p, _)| p == parameter) {
+        let Some((known, _)) = PARAMETERS.iter().find(|(p, _)| p == parameter) else {
             return Err(invalid(
                 file,
                 parameter,
                 format!("is not a sweep parameter; allowed: {}", allowed_names()),
             ));
-        }
-        check_target(&table, parameter).map_err(|m| invalid(file, parameter, m))?;
-        check_value(&table, parameter, *value).map_err(|m| invalid(file, parameter, m))?;
-        set_value(&mut table, parameter, *value);
+        };
+        axes.push((*known, vec![*value]));
     }
-    let case_text = toml::to_string(&table)
+    // As in a sweep: the values checked against the scenario as written, then set together.
+    check_compatible(file, &axes, &|p| p.to_string())?;
+    let mut case = table.clone();
+    for (parameter, list) in &axes {
+        check_target(&table, parameter).map_err(|m| invalid(file, parameter, m))?;
+        check_value(&table, parameter, list[0]).map_err(|m| invalid(file, parameter, m))?;
+        set_value(&mut case, parameter, list[0]);
+    }
+    let case_text = toml::to_string(&case)
         .map_err(|e| invalid(file, "(scenario)", format!("cannot write the case: {e}")))?;
     let case = super::parse(&case_text, file)?;
     Ok((case_text, case))

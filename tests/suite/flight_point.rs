@@ -281,4 +281,16 @@ fn contradicting_flight_points_are_named_errors() {
         e.contains("`gust.sign`") && e.contains("out of range"),
         "{e}"
     );
+    // One case by hand contradicts as a grid would (the flight point sets the Mach).
+    let e = doublet::input::sweep::with_values(
+        &base().text(),
+        Path::new("s.toml"),
+        &[("flight.mach".into(), 0.4), ("flow.mach".into(), 0.4)],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("`flow.mach`: contradicts \"flight.mach\""),
+        "{e}"
+    );
 }
