@@ -238,34 +238,21 @@ impl Validator<'_> {
         let Some(names) = input.and_then(|o| o.files.as_ref()) else {
             return Ok(OutputFiles::ALL);
         };
-        let mut files = OutputFiles {
-            summary: false,
-            csv: false,
-            mcap: false,
-            rrd: false,
-            svg: false,
-        };
+        let mut files = OutputFiles::NONE;
         for (i, name) in names.iter().enumerate() {
             let key = format!("output.files[{i}]");
-            let flag = match name.as_str() {
-                "summary" => &mut files.summary,
-                "csv" => &mut files.csv,
-                "mcap" => &mut files.mcap,
-                "rrd" => &mut files.rrd,
-                "svg" => &mut files.svg,
-                other => {
-                    return Err(self.error(
-                        &key,
-                        format!(
-                            "unknown file kind `{other}`; allowed: {}",
-                            OutputFiles::NAMES
-                                .iter()
-                                .map(|n| format!("\"{n}\""))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ),
-                    ));
-                }
+            let Some(flag) = files.flag_mut(name) else {
+                return Err(self.error(
+                    &key,
+                    format!(
+                        "unknown file kind `{name}`; allowed: {}",
+                        OutputFiles::NAMES
+                            .iter()
+                            .map(|n| format!("\"{n}\""))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
             };
             if *flag {
                 return Err(self.error(&key, format!("`{name}` is listed twice; list each once")));

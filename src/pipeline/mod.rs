@@ -72,6 +72,27 @@ impl OutputFiles {
         rrd: true,
         svg: true,
     };
+
+    /// No file.
+    pub const NONE: OutputFiles = OutputFiles {
+        summary: false,
+        csv: false,
+        mcap: false,
+        rrd: false,
+        svg: false,
+    };
+
+    /// The flag of the kind `name` (one of [`OutputFiles::NAMES`]).
+    pub fn flag_mut(&mut self, name: &str) -> Option<&mut bool> {
+        match name {
+            "summary" => Some(&mut self.summary),
+            "csv" => Some(&mut self.csv),
+            "mcap" => Some(&mut self.mcap),
+            "rrd" => Some(&mut self.rrd),
+            "svg" => Some(&mut self.svg),
+            _ => None,
+        }
+    }
 }
 
 impl Default for OutputFiles {
@@ -309,5 +330,23 @@ impl Case {
         self.run_setup("run")?;
         let fit = self.fit_aero(progress)?;
         Ok((self.state_space(&fit)?, fit))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::OutputFiles;
+
+    /// Every name of `NAMES` sets its own flag, and setting all of them gives `ALL`.
+    #[test]
+    fn output_file_names_and_flags_agree() {
+        let mut files = OutputFiles::NONE;
+        for name in OutputFiles::NAMES {
+            let flag = files.flag_mut(name).unwrap();
+            assert!(!*flag, "{name} shares a flag");
+            *flag = true;
+        }
+        assert_eq!(files, OutputFiles::ALL);
+        assert!(OutputFiles::NONE.flag_mut("pdf").is_none());
     }
 }
