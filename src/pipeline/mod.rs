@@ -347,6 +347,6 @@ mod tests {
             *flag = true;
         }
         assert_eq!(files, OutputFiles::ALL);
-        assert!(OutputFiles::NONE.flag_mut("pdf").is_none());
+        assert!(files.flag_mut("pdf").is_none());
     }
 }

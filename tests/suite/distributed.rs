@@ -52,18 +52,12 @@ fn four_parallel_shards_merge_to_the_unsharded_summary() {
         String::from_utf8_lossy(&merged.stderr)
     );
     let direct = dir.join("direct");
-    let run = Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .arg("run")
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&direct)
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::doublet_ok([
+        "run".as_ref(),
+        scenario.as_os_str(),
+        "--out".as_ref(),
+        direct.as_os_str(),
+    ]);
     for file in ["sweep_summary.json", "sweep_summary.csv"] {
         let a = std::fs::read(sharded.join(file)).unwrap();
         let b = std::fs::read(direct.join(file)).unwrap();

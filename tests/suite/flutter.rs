@@ -246,22 +246,14 @@ fn cli_flutter_json_keys() {
     let dir = std::env::temp_dir().join(format!("doublet_flutter_cli_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = section().add_table("flutter", FLUTTER).write(&dir);
-    let out = Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .args([
-            "flutter",
-            file.to_str().unwrap(),
-            "--json",
-            "--out",
-            dir.join("out").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let stdout = crate::common::doublet_ok([
+        "flutter",
+        file.to_str().unwrap(),
+        "--json",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let speed = v["flutter_speed"].as_f64().unwrap();
     let freq = v["flutter_frequency"].as_f64().unwrap();
     assert!(
@@ -297,20 +289,12 @@ fn cli_flutter_json_keys() {
         "{text}"
     );
     // `doublet run` adds the flutter result to summary.json.
-    let run = Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            dir.join("run").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    crate::common::doublet_ok([
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        dir.join("run").to_str().unwrap(),
+    ]);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("run/summary.json")).unwrap())
             .unwrap();

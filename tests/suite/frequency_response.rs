@@ -3,7 +3,6 @@
 
 use std::f64::consts::PI;
 use std::path::Path;
-use std::process::Command;
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -185,18 +184,14 @@ fn frf_command_writes_the_contract() {
     let dir = temp_dir("frf", "contract");
     let file = case(true).named("frf_contract").write(&dir);
     let out = dir.join("out");
-    let output = Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .args(["frf", "--json", "--out"])
-        .arg(&out)
-        .arg(&file)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let stdout = crate::common::doublet_ok([
+        "frf".as_ref(),
+        "--json".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        file.as_os_str(),
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let frequencies = v["frequencies_hz"].as_array().unwrap();
     assert_eq!(frequencies.len(), 14);
     let responses = v["responses"].as_array().unwrap();

@@ -172,17 +172,13 @@ fn minimum_state_through_fit_and_state_space() {
         .insert("rfa.n_states", m as i64);
     let dir = crate::common::temp_dir("minimum_state", "fit");
     let file = scenario.clone().named("ms_fit").write(&dir);
-    let output = std::process::Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .args(["fit", "--json", "--no-files"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let stdout = crate::common::doublet_ok([
+        "fit".as_ref(),
+        "--json".as_ref(),
+        "--no-files".as_ref(),
+        file.as_os_str(),
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["method"], "minimum_state");
     assert_eq!(v["aero_states"], m);
     let r: Vec<f64> = serde_json::from_value(v["R"].clone()).unwrap();

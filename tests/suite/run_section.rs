@@ -74,20 +74,12 @@ fn check_consistency(tag: &str, text: &str, samples: usize, files: &[(&str, &str
         std::fs::write(dir.join(name), content).unwrap();
     }
     let out = dir.join("out");
-    let run = Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::doublet_ok([
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let model: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("model.json")).unwrap()).unwrap();
     for key in ["A", "B", "C", "D", "states", "inputs", "outputs", "units"] {

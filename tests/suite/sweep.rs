@@ -39,9 +39,7 @@ fn run_ok(file: &Path, out: &Path, extra: &[&str]) -> String {
         out.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let (ok, stdout, stderr) = doublet(&args);
-    assert!(ok, "doublet run failed: {stderr}");
-    stdout
+    common::doublet_ok(args)
 }
 
 #[test]

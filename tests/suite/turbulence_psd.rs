@@ -4,7 +4,6 @@
 
 use std::f64::consts::PI;
 use std::path::Path;
-use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
 use nalgebra::{DMatrix, DVector};
@@ -308,18 +307,14 @@ fn psd_command_writes_the_contract() {
     .named("psd_contract")
     .write(&dir);
     let out = dir.join("out");
-    let output = Command::new(env!("CARGO_BIN_EXE_doublet"))
-        .args(["psd", "--json", "--out"])
-        .arg(&out)
-        .arg(&file)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let stdout = crate::common::doublet_ok([
+        "psd".as_ref(),
+        "--json".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        file.as_os_str(),
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let t = &v["turbulence"];
     assert_eq!(t["model"], "von_karman");
     assert_eq!(t["scale"], 762.0);

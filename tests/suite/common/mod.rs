@@ -2,10 +2,12 @@
 #![allow(dead_code)]
 
 pub mod cases;
+pub mod cli;
 pub mod external;
 pub mod files;
 
 pub use cases::Scenario;
+pub use cli::doublet_ok;
 pub use files::{read_csv, read_json, temp_dir};
 
 use doublet::progress::Silent;
