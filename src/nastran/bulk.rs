@@ -75,11 +75,7 @@ pub const MAX_INCLUDE_DEPTH: usize = 16;
 impl Deck {
     /// Reads the deck `path` (and the files it includes).
     pub fn read(path: &Path) -> Result<Deck, DeckError> {
-        let mut reader = Reader {
-            deck: Deck::default(),
-            in_bulk: None,
-            stack: Vec::new(),
-        };
+        let mut reader = Reader::default();
         reader.file(
             path,
             &Location {
@@ -92,11 +88,8 @@ impl Deck {
 
     /// Parses deck text (`path` names it in messages and resolves INCLUDE).
     pub fn parse(text: &str, path: &Path) -> Result<Deck, DeckError> {
-        let mut reader = Reader {
-            deck: Deck::default(),
-            in_bulk: None,
-            stack: vec![path.to_path_buf()],
-        };
+        let mut reader = Reader::default();
+        reader.stack.push(canonical(path));
         reader.text(text, path)?;
         Ok(reader.deck)
     }
@@ -107,6 +100,7 @@ impl Deck {
     }
 }
 
+#[derive(Default)]
 struct Reader {
     deck: Deck,
     /// None until the first line tells (a `BEGIN BULK` later means the start was control).
@@ -127,7 +121,7 @@ impl Reader {
                 "includes nest deeper than {MAX_INCLUDE_DEPTH} files"
             )));
         }
-        let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        let canonical = canonical(path);
         if self.stack.contains(&canonical) {
             return Err(err(format!("{} includes itself", path.display())));
         }
@@ -146,13 +140,9 @@ impl Reader {
             self.in_bulk = Some(!has_begin);
         }
         let mut current: Option<(Card, bool)> = None; // (card, large field)
-        let lines: Vec<&str> = text.lines().collect();
-        let mut n = 0;
-        while n < lines.len() {
-            let line_no = n + 1;
-            let raw = lines[n].trim_end_matches('\r');
-            n += 1;
-            let line = strip_comment(raw);
+        for (index, raw) in text.lines().enumerate() {
+            let line_no = index + 1;
+            let line = strip_comment(raw.trim_end_matches('\r'));
             if line.trim().is_empty() {
                 continue;
             }
@@ -230,6 +220,11 @@ impl Reader {
             self.deck.cards.push(card);
         }
     }
+}
+
+/// The path as the file system names it (for cycles of INCLUDE), or as given.
+fn canonical(path: &Path) -> PathBuf {
+    path.canonicalize().unwrap_or_else(|_| path.to_path_buf())
 }
 
 fn strip_comment(line: &str) -> &str {
