@@ -115,6 +115,19 @@ type RunSamples = (
     Vec<String>,
 );
 
+impl Case {
+    /// `work` on this case, interruptibly with the GIL released ([`interruptible`]); its error
+    /// becomes a ComputationError.
+    fn compute<T: Send + 'static>(
+        &self,
+        py: Python<'_>,
+        work: impl FnOnce(&doublet::pipeline::Case, &AtomicBool) -> Result<T, String> + Send + 'static,
+    ) -> PyResult<T> {
+        let case = Arc::clone(&self.case);
+        interruptible(py, move |stop| work(&case, stop))?.map_err(computation_error)
+    }
+}
+
 #[pymethods]
 impl Case {
     /// The scenario's name (its logs folder).
@@ -148,64 +161,55 @@ impl Case {
 
     /// `doublet aero --json`.
     fn aero_json(&self, py: Python<'_>) -> PyResult<String> {
-        let case = Arc::clone(&self.case);
-        interruptible(py, move |_| {
+        self.compute(py, |case, _| {
             let results = case
                 .model
                 .solve_frequencies(&case.reduced_frequencies, &Silent);
-            serde_json::to_string(&AeroReport::new(&case, &results))
-        })?
-        .map_err(computation_error)
+            serde_json::to_string(&AeroReport::new(case, &results)).map_err(|e| e.to_string())
+        })
     }
 
     /// `doublet fit --json`.
     fn fit_json(&self, py: Python<'_>) -> PyResult<String> {
-        let case = Arc::clone(&self.case);
-        interruptible(py, move |_| -> Result<String, String> {
+        self.compute(py, |case, _| {
             case.check_row_names().map_err(|e| e.to_string())?;
-            let gaf = doublet::aero::gaf::sample(&case.model, &case.rfa.k_samples(), &Silent);
-            let fit = doublet::rfa::fit(&doublet::rfa::Samples::from_gaf(&gaf), &case.rfa)
-                .map_err(|e| format!("{}: {e}", case.file.display()))?;
-            Ok(fit::fit_json(&fit, fit::header(&case)).to_string())
-        })?
-        .map_err(computation_error)
+            let fit = case
+                .fit_gaf(&case.gaf(&Silent))
+                .map_err(|e| e.to_string())?;
+            Ok(fit::fit_json(&fit, fit::header(case)).to_string())
+        })
     }
 
     /// `doublet export --format json` (model.json).
     fn state_space_json(&self, py: Python<'_>) -> PyResult<String> {
-        let case = Arc::clone(&self.case);
-        interruptible(py, move |_| -> Result<String, String> {
-            let export = Export::build(&case, None, &Silent).map_err(|e| e.to_string())?;
-            Ok(export.json(&case).to_string())
-        })?
-        .map_err(computation_error)
+        self.compute(py, |case, _| {
+            let export = Export::build(case, None, &Silent).map_err(|e| e.to_string())?;
+            Ok(export.json(case).to_string())
+        })
     }
 
     /// `doublet flutter --json`.
     fn flutter_json(&self, py: Python<'_>) -> PyResult<String> {
-        let case = Arc::clone(&self.case);
-        interruptible(py, move |_| -> Result<String, String> {
+        self.compute(py, |case, _| {
             let settings = case.flutter_settings().map_err(|e| e.to_string())?;
             let flutter_case = case.flutter_case().map_err(|e| e.to_string())?;
             let result = analyse(&flutter_case, settings, &Silent)
                 .map_err(|e| format!("{}: {e}", case.file.display()))?;
-            Ok(flutter::to_json(&case, &result).to_string())
-        })?
-        .map_err(computation_error)
+            Ok(flutter::to_json(case, &result).to_string())
+        })
     }
 
     /// `doublet run`: the samples, and the run's files in `out` when given.
     #[pyo3(signature = (out=None))]
     fn run(&self, py: Python<'_>, out: Option<PathBuf>) -> PyResult<RunSamples> {
-        let case = Arc::clone(&self.case);
-        interruptible(py, move |stop| -> Result<RunSamples, String> {
+        self.compute(py, move |case, stop| {
             let result = case
                 .simulate(None, &Silent, stop)
                 .map_err(|e| e.to_string())?;
             let mut warnings: Vec<String> = result.warnings.iter().map(|w| w.to_string()).collect();
             if let Some(dir) = &out {
                 warnings.extend(
-                    run::write_files_to(dir, &case, &result, false).map_err(|e| e.to_string())?,
+                    run::write_files_to(dir, case, &result, false).map_err(|e| e.to_string())?,
                 );
             }
             let names = |signals: &[doublet::statespace::Signal]| -> Vec<String> {
@@ -225,8 +229,7 @@ impl Case {
                 columns(&result.outputs, m.outputs.len()),
                 warnings,
             ))
-        })?
-        .map_err(computation_error)
+        })
     }
 
     fn __repr__(&self) -> String {

@@ -4,7 +4,6 @@ use std::path::{Path, PathBuf};
 
 use doublet::input;
 use doublet::output::fit::{fit_json, header, table, write_files};
-use doublet::rfa::Samples;
 
 pub fn command(
     file: &Path,
@@ -14,14 +13,8 @@ pub fn command(
 ) -> anyhow::Result<()> {
     let case = input::load(file)?;
     case.check_row_names()?;
-    let gaf = doublet::aero::gaf::sample(
-        &case.model,
-        &case.rfa.k_samples(),
-        &super::progress::Bars::default(),
-    );
     // Only the GAF fit: `doublet fit` draws no wing, so no element pressures.
-    let fit = doublet::rfa::fit(&Samples::from_gaf(&gaf), &case.rfa)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    let fit = case.fit_gaf(&case.gaf(&super::progress::Bars::default()))?;
     super::warn(&fit.warnings);
     let report = fit_json(&fit, header(&case));
     if !no_files {
