@@ -219,7 +219,7 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
         )));
     }
     let mut rows: Vec<CaseRow> = Vec::new();
-    let mut head: Option<(String, String, String, usize, usize, String, String)> = None;
+    let mut head: Option<SweepIdentity> = None;
     let mut shards = HashSet::new();
     for p in &parts {
         let path = dir.join(p);
@@ -228,36 +228,23 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
                 .map_err(|e| merge_error(format!("cannot read {}: {e}", path.display())))?,
         )
         .map_err(|e| merge_error(format!("{}: not JSON: {e}", path.display())))?;
-        let this = (
-            v["scenario"].as_str().unwrap_or("").to_string(),
-            v["file"].as_str().unwrap_or("").to_string(),
-            v["parameters"]
-                .as_array()
-                .map(|a| {
-                    a.iter()
-                        .filter_map(|p| p.as_str())
-                        .collect::<Vec<_>>()
-                        .join(",")
-                })
-                .unwrap_or_else(|| v["parameter"].as_str().unwrap_or("").to_string()),
-            v["cases_total"].as_u64().unwrap_or(0) as usize,
-            v["shard"]["count"].as_u64().unwrap_or(0) as usize,
-            v["scenario_hash"].as_str().unwrap_or("").to_string(),
-            v["doublet_version"].as_str().unwrap_or("").to_string(),
-        );
+        let this = SweepIdentity::of(&v);
         match &head {
             None => head = Some(this.clone()),
-            Some(h) if (h.5.as_str(), h.6.as_str()) != (this.5.as_str(), this.6.as_str()) => {
+            Some(h)
+                if (&h.scenario_hash, &h.doublet_version)
+                    != (&this.scenario_hash, &this.doublet_version) =>
+            {
                 return Err(merge_error(format!(
                     "{}: made from another scenario text or doublet version (scenario hash {}, \
                      doublet {}) than {} (scenario hash {}, doublet {}); run every shard of the \
                      sweep from the same file with the same doublet",
                     path.display(),
-                    this.5,
-                    this.6,
+                    this.scenario_hash,
+                    this.doublet_version,
                     parts[0],
-                    h.5,
-                    h.6
+                    h.scenario_hash,
+                    h.doublet_version
                 )));
             }
             Some(h) if *h != this => {
@@ -265,15 +252,15 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
                     "{}: another sweep or shard count (scenario {}, parameter {}, {} cases, n = {}) \
                  than {} (scenario {}, parameter {}, {} cases, n = {})",
                     path.display(),
-                    this.0,
-                    this.2,
-                    this.3,
-                    this.4,
+                    this.scenario,
+                    this.parameters.join(","),
+                    this.cases_total,
+                    this.shard_count,
                     parts[0],
-                    h.0,
-                    h.2,
-                    h.3,
-                    h.4
+                    h.scenario,
+                    h.parameters.join(","),
+                    h.cases_total,
+                    h.shard_count
                 )));
             }
             _ => {}
@@ -283,7 +270,8 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
             .map_err(|e| merge_error(format!("{}: `cases`: {e}", path.display())))?;
         rows.extend(cases);
     }
-    let (scenario, file, parameter, total, count, hash, _) = head.expect("at least one part");
+    let head = head.expect("at least one part");
+    let (total, count) = (head.cases_total, head.shard_count);
     let missing_shards: Vec<String> = (0..count)
         .filter(|i| !shards.contains(i))
         .map(|i| format!("{i}/{count}"))
@@ -311,10 +299,51 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
             missing.join(", ")
         )));
     }
-    let parameters: Vec<String> = parameter.split(',').map(str::to_string).collect();
-    let summary = summary_json(&scenario, &file, &parameters, &hash, total, None, &rows);
+    let summary = summary_json(
+        &head.scenario,
+        &head.file,
+        &head.parameters,
+        &head.scenario_hash,
+        total,
+        None,
+        &rows,
+    );
     write_summary(dir, "sweep_summary", &summary, &rows)?;
     Ok(summary)
+}
+
+/// What every shard summary of one sweep shares.
+#[derive(Debug, Clone, PartialEq)]
+struct SweepIdentity {
+    scenario: String,
+    file: String,
+    parameters: Vec<String>,
+    cases_total: usize,
+    shard_count: usize,
+    scenario_hash: String,
+    doublet_version: String,
+}
+
+impl SweepIdentity {
+    /// From a shard's sweep_summary JSON (`parameters`, or `parameter` of older shards).
+    fn of(v: &Value) -> SweepIdentity {
+        let text = |key: &str| v[key].as_str().unwrap_or("").to_string();
+        SweepIdentity {
+            scenario: text("scenario"),
+            file: text("file"),
+            parameters: match v["parameters"].as_array() {
+                Some(a) => a
+                    .iter()
+                    .filter_map(|p| p.as_str().map(str::to_string))
+                    .collect(),
+                None => vec![text("parameter")],
+            },
+            cases_total: v["cases_total"].as_u64().unwrap_or(0) as usize,
+            shard_count: v["shard"]["count"].as_u64().unwrap_or(0) as usize,
+            scenario_hash: text("scenario_hash"),
+            doublet_version: text("doublet_version"),
+        }
+    }
 }
 
 fn merge_error(message: String) -> OutputError {
