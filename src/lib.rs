@@ -64,13 +64,14 @@
 //!     modes,
 //!     moment_axis_x: 1.0,
 //!     reduction: Reduction::Symmetric,
+//!     load_stations: Vec::new(),
 //! };
 //!
 //! // The case: the aerodynamics, the plant, the flight condition and a CS-25 1-cos gust
 //! // (H = 9 m, U_ds = 11.27 m/s) over 0.4 s in 0.5 ms steps.
 //! let flight = Flight { airspeed: 98.6, density: 0.909, altitude: 3000.0 };
 //! let mut case = Case::new("bact", model, b, UnitSystem::Si);
-//! case.plant = Some(Plant { structure, scales, actuators: Vec::new() });
+//! case.plant = Some(Plant { structure, scales, actuators: Vec::new(), stations: Vec::new() });
 //! case.air_density = Some(flight.density);
 //! case.run = Some(RunSetup {
 //!     flight,

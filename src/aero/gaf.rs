@@ -52,6 +52,9 @@
 //!   root, up positive), dimensional q b² Q like `lift`; the side of `root_bending_moment`.
 //!   On a mirrored model it equals `lift`. It is the last row (after the hinge moments), so
 //!   the rows before it keep their places.
+//! - `station.<name>.shear`, `.bending`, `.torsion` for every load station, in scenario
+//!   order: the aerodynamic loads outboard of the cut ([`super::station`]); shear q b² Q,
+//!   the moments q b³ Q.
 //!
 //! Columns: every mode in scenario order, gusts included (gusts move the air, not the wing,
 //! so they have no row).
@@ -61,6 +64,7 @@ use rayon::prelude::*;
 
 use crate::progress::Progress;
 
+use super::station::{StationQuantity, station_output_name};
 use super::{AeroModel, FrequencyResult, ModeKind, Reduction};
 
 /// What a row of Q measures.
@@ -74,6 +78,8 @@ pub enum RowKind {
     /// Hinge moment of the control surface with this index.
     HingeMoment(usize),
     RootShear,
+    /// A quantity of the load station with this index.
+    Station(usize, StationQuantity),
 }
 
 /// One row: its name, kind, and the weight of every element's Δp (images included), so that
@@ -145,6 +151,11 @@ pub fn output_row_names(model: &AeroModel) -> Vec<String> {
             .map(|c| hinge_row_name(&c.name)),
     );
     names.push(ROOT_SHEAR.to_string());
+    for station in &model.load_stations {
+        for quantity in StationQuantity::ALL {
+            names.push(station_output_name(&station.name, quantity));
+        }
+    }
     names
 }
 
@@ -230,6 +241,16 @@ impl GafLayout {
             kind: RowKind::RootShear,
             weights: outboard,
         });
+        let first_station_row = 4 + model.control_surfaces.len();
+        for (s, station) in model.load_stations.iter().enumerate() {
+            for (q, quantity) in StationQuantity::ALL.into_iter().enumerate() {
+                rows.push(GafRow {
+                    name: names[first_station_row + 3 * s + q].clone(),
+                    kind: RowKind::Station(s, quantity),
+                    weights: station.weights(&model.mesh, quantity),
+                });
+            }
+        }
         let columns = model
             .modes
             .iter()

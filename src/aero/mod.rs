@@ -7,6 +7,7 @@ pub mod gaf;
 pub mod loads;
 pub mod modes;
 pub mod resolution;
+pub mod station;
 
 use num_complex::Complex64;
 
@@ -15,6 +16,7 @@ use crate::progress::Progress;
 pub use aic::Reduction;
 pub use loads::{ModeLoads, StripLoad};
 pub use modes::{Mode, ModeKind};
+pub use station::{LoadStation, StationQuantity};
 
 /// Everything the frequency-domain solution needs (lengths over b).
 #[derive(Debug, Clone)]
@@ -27,6 +29,8 @@ pub struct AeroModel {
     pub moment_axis_x: f64,
     /// `Symmetric` or `Antisymmetric` only for a model whose surfaces are all mirrored.
     pub reduction: Reduction,
+    /// Load stations: three GAF output rows each ([`station`]).
+    pub load_stations: Vec<LoadStation>,
 }
 
 /// The solution at one reduced frequency.

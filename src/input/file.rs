@@ -17,6 +17,9 @@ pub struct ScenarioFile {
     pub surface: Vec<SurfaceInput>,
     #[serde(default)]
     pub control_surface: Vec<ControlSurfaceInput>,
+    /// Load stations ([`crate::aero::station`]).
+    #[serde(default)]
+    pub load_station: Vec<LoadStationInput>,
     pub aero: AeroInput,
     /// Options of `doublet fit` (Roger's approximation); defaults when absent.
     pub rfa: Option<RfaInput>,
@@ -213,6 +216,18 @@ pub struct ControlSurfaceInput {
     pub surface: String,
     pub span: Vec<f64>,
     pub hinge_chord_fraction: f64,
+}
+
+/// `[[load_station]]`: a streamwise cut of `surface` at span fraction `eta` (on an element
+/// boundary); `axis_x` the torsion axis (length unit; default the beam's elastic axis on the
+/// beam's surface, else the quarter chord at the cut).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadStationInput {
+    pub name: String,
+    pub surface: String,
+    pub eta: f64,
+    pub axis_x: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -14,6 +14,7 @@ mod frequency;
 mod plant;
 mod rfa;
 mod run;
+mod station;
 pub mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -193,7 +194,7 @@ impl Validator<'_> {
         let reduced_frequencies = self.reduced_frequencies(&input.aero.k)?;
         let moment_axis_x = self.length("aero.moment_axis_x", input.aero.moment_axis_x, b)?;
         let reduction = self.reduction(input.aero.symmetry.as_deref(), &mesh)?;
-        let (modes, plant) = match &input.structure {
+        let (modes, mut plant) = match &input.structure {
             Some(table) => {
                 let (modes, plant) =
                     self.structural_modes(&input, table, &mesh, &control_surfaces, b)?;
@@ -201,6 +202,7 @@ impl Validator<'_> {
             }
             None => (self.aero_modes(&input, &mesh, &control_surfaces, b)?, None),
         };
+        let load_stations = self.load_stations(&input.load_station, &mesh, plant.as_mut(), b)?;
         let model = AeroModel {
             mesh,
             control_surfaces,
@@ -208,6 +210,7 @@ impl Validator<'_> {
             modes,
             moment_axis_x,
             reduction,
+            load_stations,
         };
         let rfa = match &input.rfa {
             Some(r) => self.rfa(r, &model)?,

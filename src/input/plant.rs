@@ -83,6 +83,7 @@ impl Validator<'_> {
                 structure,
                 scales,
                 actuators,
+                stations: Vec::new(),
             },
         ))
     }

@@ -3,7 +3,7 @@
 //! the same channels, so a signal has one name in timeseries.csv, `run.mcap` and `run.rrd`.
 //!
 //! Topics: [`STRUCTURE`] (coordinates, rates, accelerations, point deflections, load factors),
-//! [`LOADS`] (lift, moments, root shear, hinge moments), [`GUST`] (gust inputs, turbulence
+//! [`LOADS`] (lift, moments, root shear, hinge moments, load stations), [`GUST`] (gust inputs, turbulence
 //! noise), [`CONTROL`] (commands, surface deflections, rates, accelerations) and
 //! [`AERO_STATES`] (Roger's lag states `lag.<column>.<j>`, the state vector's entries).
 //! Field names are the signal names with `.` replaced by `_`.
@@ -62,6 +62,7 @@ fn is_load(name: &str) -> bool {
         name,
         "lift" | "pitching_moment" | "root_bending_moment" | "root_shear"
     ) || name.starts_with("hinge_moment")
+        || name.starts_with("station.")
 }
 
 /// The topic of every input and output of the run's model, in topic order.

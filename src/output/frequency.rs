@@ -281,6 +281,7 @@ fn main_outputs(r: &TurbulenceResponse) -> Vec<usize> {
             let n = &r.outputs[i].name;
             loads.contains(&n.as_str())
                 || n.starts_with("hinge_moment.")
+                || n.starts_with("station.")
                 || n.ends_with(".load_factor")
         })
         .collect();

@@ -4,6 +4,8 @@
 //! the summary of a sweep ([`sweep`]) and the model files of `doublet export` ([`export`]). Nothing here solves anything.
 
 pub mod aero;
+pub mod correlated;
+pub mod envelope;
 pub mod export;
 pub mod fit;
 pub mod flutter;

@@ -11,7 +11,9 @@
 //! - `states.csv`: `time`, then the state vector x(t) (names as model.json's `states`), the
 //!   state the outputs of the same row are C x + D u of;
 //! - `summary.json`: peaks (max, min, largest magnitude and their times) of every output,
-//!   the settings, the fit error and the stability margin.
+//!   the settings, the fit error and the stability margin; with load stations,
+//!   `load_stations` (what the loads include, and each station's correlated loads at the max
+//!   and min of every quantity, [`super::correlated`]).
 //! - `run.mcap`: the same inputs, outputs and lag states, events, metadata and the deformed
 //!   wing for Foxglove / Lichtblick ([`crate::log::mcap`]);
 //! - `run.rrd`: the same for the Rerun viewer (cargo feature `rerun`, `crate::log::rerun`).
@@ -157,6 +159,8 @@ pub fn summary_json(case: &Case, result: &RunResult) -> Value {
                 "max_rel_error": result.fit.overall.max_rel, "rms_rel_error": result.fit.overall.rms_rel},
         "peaks": out_peaks,
         "input_peaks": in_peaks,
+        "load_stations": (!case.model.load_stations.is_empty())
+            .then(|| crate::output::correlated::summary_value(case, result)),
         "warnings": result.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
         // `[flutter]`: the `doublet flutter` result without the per-mode curves.
         "flutter": result.flutter.as_ref().map(|f| crate::output::flutter::summary_value(case, f)),

@@ -146,7 +146,9 @@ pub fn summary_csv(summary: &Value, rows: &[CaseRow]) -> String {
     s
 }
 
-/// Writes `<stem>.json` and `<stem>.csv` of a (shard) summary into `dir`.
+/// Writes `<stem>.json` and `<stem>.csv` of a (shard) summary into `dir`, and for a whole
+/// sweep (stem `sweep_summary`) with load stations the loads envelope
+/// ([`super::envelope`]).
 pub fn write_summary(
     dir: &Path,
     stem: &str,
@@ -160,7 +162,12 @@ pub fn write_summary(
     write_atomic(
         &dir.join(format!("{stem}.csv")),
         summary_csv(summary, rows).as_bytes(),
-    )
+    )?;
+    if stem == "sweep_summary" {
+        let scenario = summary["scenario"].as_str().unwrap_or("");
+        super::envelope::write_envelope(dir, scenario, &summary["units"], rows)?;
+    }
+    Ok(())
 }
 
 /// The critical cases of the headline outputs (lift, root bending, hinge moments, load factor).

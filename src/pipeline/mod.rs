@@ -9,6 +9,7 @@
 //! values; none prints. Long stages report to a [`Progress`] observer; the time loop stops
 //! when the caller's `stop` flag is set (Ctrl-C in the binary).
 
+pub mod correlated;
 mod error;
 pub mod frequency;
 mod run;

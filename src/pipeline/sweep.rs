@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::correlated::{CorrelatedLoads, station_peaks};
 use super::{Case, PipelineError, RunResult};
 use crate::progress::{Progress, Silent};
 use crate::rfa;
@@ -85,6 +86,9 @@ pub struct CaseRow {
     pub max_real_eigenvalue: f64,
     pub interrupted: bool,
     pub peaks: Vec<OutputPeak>,
+    /// The load stations' correlated loads ([`super::correlated`]); none without stations.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub correlated_loads: Vec<CorrelatedLoads>,
 }
 
 impl CaseRow {
@@ -119,6 +123,7 @@ impl CaseRow {
             max_real_eigenvalue: result.max_real_eigenvalue,
             interrupted: result.interrupted,
             peaks,
+            correlated_loads: station_peaks(&case.case, result),
         }
     }
 }

@@ -39,16 +39,20 @@
 //! (and acceleration, second order) per control surface, acceleration (m/s²) and load-factor
 //! increment (g) per structural point, and the aerodynamic load rows of Q: `lift` (N,
 //! L = q∞ b² Q), `pitching_moment`, `root_bending_moment`, `hinge_moment.<surface>` (N m,
-//! q∞ b³ Q) and `root_shear` (N, q∞ b² Q: the lift of the half wing at y > 0). Loads are
-//! aerodynamic only (no inertia relief).
+//! q∞ b³ Q) and `root_shear` (N, q∞ b² Q: the lift of the half wing at y > 0), all
+//! aerodynamic only; then each load station's `station.<name>.shear` (N), `.bending` and
+//! `.torsion` (N m): the aerodynamic rows minus the inertial force of the structure's masses
+//! outboard ([`crate::structure::inertia`]), when the structure knows them.
 
 pub mod feedback;
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use crate::aero::StationQuantity;
 use crate::rfa::Fit;
 use crate::structure::StructuralModel;
+use crate::structure::inertia::StationInertia;
 use crate::units::UnitSystem;
 
 /// The flight condition (in the scenario's [`UnitSystem`], true airspeed).
@@ -120,6 +124,18 @@ pub struct Plant {
     pub scales: Vec<f64>,
     /// In the order of the aero control modes (after the structural modes).
     pub actuators: Vec<Actuator>,
+    /// The load stations' inertial parts, in the order of the aero model's stations.
+    pub stations: Vec<StationOutputs>,
+}
+
+/// A load station as the state space sees it: its aerodynamic part is the fit's rows
+/// `station.<name>.<quantity>` ([`crate::aero::station`]), its inertial part these weights
+/// on q'' ([`crate::structure::inertia`]); `None` when the structure's masses are unknown
+/// (the outputs are then aerodynamic only).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationOutputs {
+    pub name: String,
+    pub inertia: Option<StationInertia>,
 }
 
 impl Plant {
@@ -131,15 +147,12 @@ impl Plant {
         flight: &Flight,
         units: UnitSystem,
     ) -> Result<StateSpace, AssemblyError> {
-        assemble(
-            &self.structure,
-            &self.actuators,
-            fit,
-            semichord,
-            &self.scales,
-            flight,
-            units,
-        )
+        assemble(self, fit, semichord, flight, units)
+    }
+
+    /// Whether every station's outputs include the inertial part.
+    pub fn station_inertia_known(&self) -> bool {
+        self.stations.iter().all(|s| s.inertia.is_some())
     }
 }
 
@@ -255,14 +268,13 @@ pub enum AssemblyError {
 /// Builds the state space. The fit's columns must be the structure's coordinates, then the
 /// actuated surfaces, then the gust; its first rows the structure's coordinates.
 pub fn assemble(
-    structure: &StructuralModel,
-    actuators: &[Actuator],
+    plant: &Plant,
     fit: &Fit,
     semichord: f64,
-    scales: &[f64],
     flight: &Flight,
     units: UnitSystem,
 ) -> Result<StateSpace, AssemblyError> {
+    let (structure, actuators, scales) = (&plant.structure, &plant.actuators, &plant.scales);
     let columns = gaf_columns(structure, actuators);
     check_fit(fit, &columns, structure.len() + actuators.len())?;
     let Layout {
@@ -275,6 +287,7 @@ pub fn assemble(
     let asm = Assembly {
         structure,
         actuators,
+        stations: &plant.stations,
         fit,
         scales,
         units,
@@ -334,6 +347,7 @@ fn check_fit(fit: &Fit, expected: &[String], n_mode_rows: usize) -> Result<(), A
 struct Assembly<'a> {
     structure: &'a StructuralModel,
     actuators: &'a [Actuator],
+    stations: &'a [StationOutputs],
     fit: &'a Fit,
     scales: &'a [f64],
     units: UnitSystem,
@@ -632,8 +646,12 @@ impl Assembly<'_> {
         let (b, units) = (self.semichord, self.units);
         let n_mode_rows = self.n() + self.actuators.len();
         for (r, name) in self.fit.samples.rows.iter().enumerate().skip(n_mode_rows) {
-            // L = q b² Q_lift (and the half wing's lift, `root_shear`); the moments are q b³ Q.
-            let (scale, unit) = if name == "lift" || name == crate::aero::gaf::ROOT_SHEAR {
+            // L = q b² Q_lift (and the half wing's lift, `root_shear`, and the station
+            // shears); the moments are q b³ Q.
+            let is_force = name == "lift"
+                || name == crate::aero::gaf::ROOT_SHEAR
+                || (name.starts_with("station.") && name.ends_with(".shear"));
+            let (scale, unit) = if is_force {
                 (1.0 / b, units.force().to_string())
             } else if name.starts_with("pressure.") {
                 // Δp = q Δp̂ (the rows of [`crate::rfa::pressure`]).
@@ -641,9 +659,23 @@ impl Assembly<'_> {
             } else {
                 (1.0, units.moment())
             };
-            let row = (self.force(xi, r) + self.force_acc(r) * acc) * scale;
+            let mut row = (self.force(xi, r) + self.force_acc(r) * acc) * scale;
+            if let Some(inertia) = self.station_inertia(name) {
+                // Force summation: minus the masses outboard times their accelerations.
+                row -= DMatrix::from_row_slice(1, self.n(), inertia) * acc;
+            }
             out.push(signal(name.clone(), unit), row);
         }
+    }
+
+    /// The inertial weights on q'' of a station row `station.<name>.<quantity>`, if known.
+    fn station_inertia(&self, row: &str) -> Option<&[f64]> {
+        let (station, quantity) = row.strip_prefix("station.")?.rsplit_once('.')?;
+        let quantity = StationQuantity::ALL
+            .into_iter()
+            .find(|q| q.name() == quantity)?;
+        let s = self.stations.iter().find(|s| s.name == station)?;
+        s.inertia.as_ref().map(|i| i.of(quantity))
     }
 }
 
@@ -712,6 +744,7 @@ mod tests {
             shapes: vec![ModeShape::Heave],
             points: Vec::new(),
             angles: Vec::new(),
+            masses: crate::structure::inertia::MassModel::Unknown,
         };
         let mut coefficients = vec![vec![vec![0.0; 3]; columns.len()]];
         coefficients[0][0][2] = a2;
@@ -735,7 +768,13 @@ mod tests {
             density: 2.0,
             altitude: 0.0,
         };
-        assemble(structure, &[], fit, 1.0, &[1.0], &flight, UnitSystem::Si)
+        let plant = Plant {
+            structure: structure.clone(),
+            scales: vec![1.0],
+            actuators: Vec::new(),
+            stations: Vec::new(),
+        };
+        assemble(&plant, fit, 1.0, &flight, UnitSystem::Si)
     }
 
     #[test]

@@ -45,6 +45,7 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Deserialize;
 
+use super::inertia::MassModel;
 use super::{ModeShape, PointOutput, StructuralModel, parse_table, sampled_shape};
 use crate::geometry::{Mesh, SurfaceSpec};
 use crate::key_error::KeyError;
@@ -108,7 +109,7 @@ pub struct Beam {
 }
 
 /// Mass-normalised modes of a [`Beam`].
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BeamModes {
     pub beam: Beam,
     /// ω_n, rad/s, ascending.
@@ -141,6 +142,18 @@ impl Beam {
     /// Global stiffness and mass matrices of the free degrees of freedom (root node removed):
     /// [w, w', θ] of nodes 1..=n, 3 n unknowns.
     pub fn matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let (k, m) = self.assembled_matrices();
+        // Clamped root: drop node 0.
+        let free = k.nrows() - 3;
+        (
+            k.view((3, 3), (free, free)).into_owned(),
+            m.view((3, 3), (free, free)).into_owned(),
+        )
+    }
+
+    /// Stiffness and mass of every degree of freedom, the root node's included:
+    /// [w, w', θ] of nodes 0..=n.
+    pub fn assembled_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
         let n = self.n_elements;
         let le = self.length() / n as f64;
         let size = 3 * (n + 1);
@@ -157,12 +170,7 @@ impl Beam {
                 }
             }
         }
-        // Clamped root: drop node 0.
-        let free = size - 3;
-        (
-            k.view((3, 3), (free, free)).into_owned(),
-            m.view((3, 3), (free, free)).into_owned(),
-        )
+        (k, m)
     }
 
     /// 6 x 6 element matrices, local order [w1, w1', θ1, w2, w2', θ2], properties at span
@@ -303,6 +311,22 @@ impl BeamModes {
         let dw = d1 * a[0] + d2 * a[1] + d3 * b[0] + d4 * b[1];
         let theta = (1.0 - xi) * a[2] + xi * b[2];
         [w, dw, theta, (b[2] - a[2]) / l]
+    }
+
+    /// Curvature d²w/ds² of mode `j` at station s (clamped to [0, L]): linear within an
+    /// element (the Hermite cubics' second derivatives), so EI w'' is the mode-displacement
+    /// bending moment.
+    pub fn curvature(&self, j: usize, s: f64) -> f64 {
+        let n = self.beam.n_elements;
+        let l = self.beam.length() / n as f64;
+        let s = s.clamp(0.0, self.beam.length());
+        let el = ((s / l).floor() as usize).min(n - 1);
+        let xi = (s / l - el as f64).clamp(0.0, 1.0);
+        let (a, b) = (self.shapes[j][el], self.shapes[j][el + 1]);
+        let c1 = (-6.0 + 12.0 * xi) / (l * l);
+        let c2 = (-4.0 + 6.0 * xi) / l;
+        let c4 = (6.0 * xi - 2.0) / l;
+        c1 * a[0] + c2 * a[1] - c1 * b[0] + c4 * b[1]
     }
 
     /// h (positive up) and ∂h/∂x of mode `j` at the point (x, y), physical units.
@@ -717,6 +741,10 @@ impl BeamModes {
                     })
                     .collect(),
             }],
+            masses: MassModel::Beam {
+                modes: Box::new(self.clone()),
+                surface,
+            },
         }
     }
 }

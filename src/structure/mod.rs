@@ -21,6 +21,8 @@
 //! - `points`: named points whose vertical displacement (m, up) is `Σ_j weights[j] q_j`; the
 //!   state space outputs their acceleration and load-factor increment.
 //! - `names` / `units`: one per coordinate, used for state, input and output names.
+//! - `masses`: where the mass sits, for the inertial part of load-station loads
+//!   ([`inertia`]); unknown for a modal file without masses and for a section.
 //!
 //! Control-surface deflections are not structural coordinates: they come from the actuators of
 //! `[[actuator]]` (see [`crate::statespace`]), and the control surfaces are treated as massless
@@ -30,6 +32,7 @@
 //! KeyError>` (lengths of the mesh are over b; b in m). [`build`] dispatches on `kind`.
 
 pub mod beam;
+pub mod inertia;
 pub mod modal;
 pub mod section;
 pub mod spline;
@@ -81,6 +84,8 @@ pub struct StructuralModel {
     pub points: Vec<PointOutput>,
     /// Named rotations (rad, nose up) = `Σ_j weights[j] q_j`, e.g. the beam's tip twist.
     pub angles: Vec<PointOutput>,
+    /// The masses for the inertial part of load-station loads ([`inertia`]).
+    pub masses: inertia::MassModel,
 }
 
 impl StructuralModel {

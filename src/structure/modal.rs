@@ -25,7 +25,10 @@
 //! `NAME.tz` (the displacement along z, positive up, per unit modal coordinate, in the length
 //! unit) or `NAME.rx` / `NAME.ry` (rotations, radians). Rotation columns are read and checked but
 //! not used: the spline interpolates displacements only (Harder & Desmarais), and the slope comes
-//! from its analytic derivative. Every mode needs its displacement column. Example:
+//! from its analytic derivative. Every mode needs its displacement column. An optional column
+//! `mass` gives a lumped mass at each point (mass unit, >= 0): the load stations' inertial
+//! loads sum these masses with the modes' displacements at their points
+//! ([`super::inertia`]); without it station loads are aerodynamic only. Example:
 //!
 //! ```text
 //! # Goland wing, mass-normalised, metres
@@ -34,7 +37,7 @@
 //! ```
 //!
 //! JSON: `{"points": [[x, y], ...], "modes": [{"name": "bend1", "h": [..]}, ..]}` with one h
-//! per point.
+//! per point, and optionally `"mass": [..]`, one per point.
 //!
 //! Every error names the file, the line (and column for JSON) or field, and what is allowed.
 //!
@@ -48,6 +51,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::DMatrix;
 use serde::Deserialize;
 
+use super::inertia::{MassModel, MassPoint, nearest_surface};
 use super::spline::{PlateSpline, SplineError};
 use super::{StructuralModel, parse_table, sampled_shape};
 use crate::geometry::Mesh;
@@ -179,6 +183,7 @@ impl ModalInput {
             shapes,
             points: Vec::new(),
             angles: Vec::new(),
+            masses: mass_points(&table, &picked, mesh, b, &surfaces),
         })
     }
 
@@ -233,6 +238,35 @@ impl ModalInput {
     }
 }
 
+/// The file's lumped masses (its `mass` column), each with the displacements of the picked
+/// modes at its point and the surface nearest to it; unknown without the column.
+fn mass_points(
+    table: &ModeTable,
+    picked: &[usize],
+    mesh: &Mesh,
+    b: f64,
+    surfaces: &[usize],
+) -> MassModel {
+    let Some(mass) = &table.mass else {
+        return MassModel::Unknown;
+    };
+    MassModel::Points(
+        table
+            .points
+            .iter()
+            .zip(mass)
+            .enumerate()
+            .map(|(p, (&[x, y], &m))| MassPoint {
+                x,
+                y,
+                mass: m,
+                surface: nearest_surface(&mesh.surfaces, surfaces, b, x, y),
+                weights: picked.iter().map(|&j| table.h[j][p]).collect(),
+            })
+            .collect(),
+    )
+}
+
 /// An n x n symmetric matrix from its diagonal or full form, finite.
 fn matrix(key: &str, m: &MatrixInput, n: usize) -> Result<DMatrix<f64>, KeyError> {
     let out = match m {
@@ -277,6 +311,8 @@ pub struct ModeTable {
     pub names: Vec<String>,
     /// `h[mode][point]`.
     pub h: Vec<Vec<f64>>,
+    /// Lumped mass at every point (the `mass` column), for load-station inertia.
+    pub mass: Option<Vec<f64>>,
 }
 
 /// Reads a `.csv` or `.json` mode-shape file (by extension).
@@ -314,6 +350,8 @@ enum Column {
     H(usize),
     /// A rotation, read and ignored.
     Rotation,
+    /// The lumped mass at the point.
+    Mass,
 }
 
 /// Parses the CSV format of the module documentation.
@@ -342,6 +380,7 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<ModeTable, ModeFileError> {
         points: Vec::new(),
         h: vec![Vec::new(); names.len()],
         names,
+        mass: columns.contains(&Column::Mass).then(Vec::new),
     };
     let header_names: Vec<&str> = header.split(',').map(str::trim).collect();
     for (line, row) in lines {
@@ -375,12 +414,16 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<ModeTable, ModeFileError> {
                 Column::Y => point[1] = value,
                 Column::H(m) => table.h[*m].push(value),
                 Column::Rotation => {}
+                Column::Mass => table.mass.get_or_insert_with(Vec::new).push(value),
             }
         }
         table.points.push(point);
     }
     Ok(table)
 }
+
+/// The CSV column (and JSON key) of the lumped masses.
+pub const MASS_COLUMN: &str = "mass";
 
 /// A header problem: the column (if one is to blame) and the message.
 type HeaderError = (Option<String>, String);
@@ -399,6 +442,13 @@ fn csv_header(header: &str) -> Result<(Vec<Column>, Vec<String>), HeaderError> {
     let mut columns = vec![Column::X, Column::Y];
     let mut names: Vec<String> = Vec::new();
     for f in &fields[2..] {
+        if *f == MASS_COLUMN {
+            if columns.contains(&Column::Mass) {
+                return Err((Some(f.to_string()), "two mass columns".into()));
+            }
+            columns.push(Column::Mass);
+            continue;
+        }
         let (name, component) = match f.rsplit_once('.') {
             Some((n, c)) => (n, c),
             None => (*f, "tz"),
@@ -451,6 +501,7 @@ fn csv_header(header: &str) -> Result<(Vec<Column>, Vec<String>), HeaderError> {
 struct JsonTable {
     points: Vec<[f64; 2]>,
     modes: Vec<JsonMode>,
+    mass: Option<Vec<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -484,10 +535,25 @@ pub fn parse_json(text: &str, path: &Path) -> Result<ModeTable, ModeFileError> {
             });
         }
     }
+    if let Some(mass) = &t.mass
+        && mass.len() != t.points.len()
+    {
+        return Err(ModeFileError {
+            file: path.to_path_buf(),
+            line: None,
+            field: Some(MASS_COLUMN.into()),
+            message: format!(
+                "{} values, but there are {} points",
+                mass.len(),
+                t.points.len()
+            ),
+        });
+    }
     Ok(ModeTable {
         points: t.points,
         names: t.modes.iter().map(|m| m.name.clone()).collect(),
         h: t.modes.into_iter().map(|m| m.h).collect(),
+        mass: t.mass,
     })
 }
 
@@ -524,6 +590,14 @@ fn check_table(t: &ModeTable, path: &Path) -> Result<(), ModeFileError> {
         if t.h[i].iter().any(|v| !v.is_finite()) {
             return Err(fail(Some(name.clone()), "values must be finite".into()));
         }
+    }
+    if let Some(mass) = &t.mass
+        && let Some(bad) = mass.iter().find(|m| !(m.is_finite() && **m >= 0.0))
+    {
+        return Err(fail(
+            Some(MASS_COLUMN.into()),
+            format!("lumped masses must be finite and >= 0, got {bad}"),
+        ));
     }
     if t.points.iter().flatten().any(|v| !v.is_finite()) {
         return Err(fail(

@@ -178,6 +178,7 @@ impl Section {
             }],
             // The pitch coordinate is the section's twist already.
             angles: Vec::new(),
+            masses: crate::structure::inertia::MassModel::Unknown,
         })
     }
 }

@@ -22,6 +22,7 @@ mod identities;
 mod indicial;
 mod kernel_accuracy;
 mod layering;
+mod load_stations;
 mod mcap_log;
 mod mcap_node;
 mod mcap_python;
