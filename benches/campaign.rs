@@ -65,7 +65,7 @@ fn campaign(text: &str, dir: &Path) -> [Duration; 6] {
     };
     let writes = Mutex::new(Duration::ZERO);
     let stop = AtomicBool::new(false);
-    let out = run(&sweep, None, &phases, &stop, |case, result| {
+    let out = run(&sweep, None, None, &phases, &stop, |case, result| {
         let t = Instant::now();
         let w = write_files(&dir.join(&case.name), &case.case, result);
         *writes.lock().unwrap() += t.elapsed();

@@ -111,6 +111,11 @@ enum Command {
         /// instead of writing run.rrd; the file is written when no viewer can be had.
         #[arg(long)]
         spawn: bool,
+        /// Keep fits in DIR, keyed by a hash of everything they depend on (model, Mach, fit
+        /// settings, k, doublet version), and reuse them: shards on other machines sharing
+        /// DIR fit once.
+        #[arg(long, value_name = "DIR")]
+        fit_cache: Option<PathBuf>,
     },
     /// Write the continuous state space of a scenario with a [structure] table for control-law
     /// design (GAF over k, Roger fit, state space; no time simulation): A, B, C, D, state, input
@@ -160,7 +165,8 @@ fn main() -> ExitCode {
             out,
             shard,
             spawn,
-        } => cli::run::command(&file, out, shard, spawn),
+            fit_cache,
+        } => cli::run::command(&file, out, shard, spawn, fit_cache),
         Command::SweepSummary { dir } => cli::run::merge_command(&dir),
         Command::Export {
             file,

@@ -1,4 +1,5 @@
-//! `doublet run FILE [--out DIR] [--shard i/n] [--spawn]` and `doublet sweep-summary DIR`.
+//! `doublet run FILE [--out DIR] [--shard i/n] [--spawn] [--fit-cache DIR]` and
+//! `doublet sweep-summary DIR`.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -9,16 +10,19 @@ use doublet::input;
 use doublet::input::sweep::load;
 use doublet::output::run::{write_files, write_files_to};
 use doublet::output::sweep::{merge, summary_json, summary_text, write_summary};
+use doublet::pipeline::fit_cache::FitCache;
 use doublet::pipeline::sweep::{self, Shard};
 
-/// `doublet run FILE [--out DIR] [--shard i/n] [--spawn]`: a sweep when the file has
-/// `[sweep]`, else one run.
+/// `doublet run FILE [--out DIR] [--shard i/n] [--spawn] [--fit-cache DIR]`: a sweep when
+/// the file has `[sweep]`, else one run.
 pub fn command(
     file: &Path,
     out: Option<PathBuf>,
     shard: Option<Shard>,
     spawn: bool,
+    fit_cache: Option<PathBuf>,
 ) -> anyhow::Result<()> {
+    let cache = fit_cache.map(FitCache::new);
     let Some(sweep) = load(file)? else {
         if let Some(s) = shard {
             bail!(
@@ -28,7 +32,7 @@ pub fn command(
                 file.display()
             );
         }
-        return single(file, out, spawn);
+        return single(file, out, spawn, cache.as_ref());
     };
     if spawn {
         bail!(
@@ -42,6 +46,7 @@ pub fn command(
     let run = sweep::run(
         &sweep,
         shard,
+        cache.as_ref(),
         &super::progress::Bars::default(),
         stop,
         |case, result| write_files(&dir.join(&case.name), &case.case, result),
@@ -76,7 +81,7 @@ pub fn command(
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "{}: sweep of {} over {} cases{}, {} ran ({} GAF fit{})",
+        "{}: sweep of {} over {} cases{}, {} ran ({} GAF fit{}{})",
         sweep.name,
         sweep.parameter,
         sweep.cases.len(),
@@ -85,7 +90,12 @@ pub fn command(
             .unwrap_or_default(),
         run.rows.len(),
         run.fits,
-        if run.fits == 1 { "" } else { "s" }
+        if run.fits == 1 { "" } else { "s" },
+        if run.fits_from_cache > 0 {
+            format!(", {} from the fit cache", run.fits_from_cache)
+        } else {
+            String::new()
+        }
     );
     text.push_str(&summary_text(&summary));
     let _ = writeln!(text, "wrote {}", dir.display());
@@ -109,12 +119,29 @@ pub fn merge_command(dir: &Path) -> anyhow::Result<()> {
 }
 
 /// One run; `spawn` streams the Rerun recording to a viewer.
-fn single(file: &Path, out: Option<PathBuf>, spawn: bool) -> anyhow::Result<()> {
+fn single(
+    file: &Path,
+    out: Option<PathBuf>,
+    spawn: bool,
+    cache: Option<&FitCache>,
+) -> anyhow::Result<()> {
     // Installed first, so that Ctrl-C during the sweep and fit stops before the first step and
     // still writes the files.
     let stop = super::interrupt_flag();
     let case = input::load(file)?;
-    let result = case.simulate(None, &super::progress::Bars::default(), stop)?;
+    let bars = super::progress::Bars::default();
+    let fit = match cache {
+        Some(cache) => {
+            case.run_setup("run")?;
+            let (fit, used) = cache.fit(&case, &bars)?;
+            super::warn(&used.warnings);
+            let verb = if used.hit { "reused" } else { "stored" };
+            eprintln!("fit cache: {verb} {}", used.path.display());
+            Some(fit)
+        }
+        None => None,
+    };
+    let result = case.simulate(fit.as_ref(), &bars, stop)?;
     super::warn(&result.warnings);
     let dir = super::output_dir(out, &case.name);
     super::warn(&write_files_to(&dir, &case, &result, spawn)?);

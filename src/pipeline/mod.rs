@@ -11,6 +11,7 @@
 
 pub mod correlated;
 mod error;
+pub mod fit_cache;
 pub mod frequency;
 mod run;
 pub mod sweep;

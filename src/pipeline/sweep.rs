@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::correlated::{CorrelatedLoads, station_peaks};
+use super::fit_cache::FitCache;
 use super::{Case, PipelineError, RunResult};
 use crate::progress::{Progress, Silent};
 use crate::rfa;
@@ -139,8 +140,10 @@ pub struct SweepRun {
     pub errors: Vec<String>,
     /// The cases the shard selected.
     pub selected: usize,
-    /// The GAF tables and fits made.
+    /// The GAF tables and fits used (made here or read from the cache).
     pub fits: usize,
+    /// Of them, read from the `--fit-cache` folder.
+    pub fits_from_cache: usize,
 }
 
 /// Runs the cases of `sweep` selected by `shard`; each finished run goes to `write_case`,
@@ -149,6 +152,7 @@ pub struct SweepRun {
 pub fn run<E: std::fmt::Display>(
     sweep: &Sweep,
     shard: Option<Shard>,
+    cache: Option<&FitCache>,
     progress: &dyn Progress,
     stop: &AtomicBool,
     write_case: impl Fn(&SweepCase, &RunResult) -> Result<Vec<String>, E> + Sync,
@@ -158,7 +162,7 @@ pub fn run<E: std::fmt::Display>(
         .iter()
         .filter(|c| shard.is_none_or(|s| s.selects(c.index)))
         .collect();
-    let fits = fits_by_mach(&selected, progress)?;
+    let (fits, cache_warnings, cache_hits) = fits_by_mach(&selected, cache, progress)?;
     progress.start(
         &format!("sweep {}", sweep.parameter),
         selected.len() as u64,
@@ -197,7 +201,11 @@ pub fn run<E: std::fmt::Display>(
         errors: Vec::new(),
         selected: selected.len(),
         fits: fits.len(),
+        fits_from_cache: cache_hits,
     };
+    if !cache_warnings.is_empty() {
+        out.warnings.push(("sweep".to_string(), cache_warnings));
+    }
     let mut skipped = 0;
     for r in results {
         match r {
@@ -221,11 +229,15 @@ pub fn run<E: std::fmt::Display>(
     Ok(out)
 }
 
-/// One fit per distinct Mach number (bit-equal) of the cases, in order, one at a time.
+/// One fit per distinct Mach number (bit-equal) of the cases, in order, one at a time, read
+/// from `cache` when it has them; the cache's warnings and how many it gave.
+#[allow(clippy::type_complexity)]
 fn fits_by_mach(
     cases: &[&SweepCase],
+    cache: Option<&FitCache>,
     progress: &dyn Progress,
-) -> Result<Vec<(u64, rfa::Fit)>, PipelineError> {
+) -> Result<(Vec<(u64, rfa::Fit)>, Vec<String>, usize), PipelineError> {
+    let (mut warnings, mut hits) = (Vec::new(), 0);
     let mut machs: Vec<u64> = Vec::new();
     for c in cases {
         let m = c.case.model.mach.to_bits();
@@ -247,7 +259,16 @@ fn fits_by_mach(
                 f64::from_bits(*m)
             ));
         }
-        fits.push((*m, case.case.fit_aero(progress)?));
+        let fit = match cache {
+            Some(cache) => {
+                let (fit, used) = cache.fit(&case.case, progress)?;
+                hits += used.hit as usize;
+                warnings.extend(used.warnings);
+                fit
+            }
+            None => case.case.fit_aero(progress)?,
+        };
+        fits.push((*m, fit));
     }
-    Ok(fits)
+    Ok((fits, warnings, hits))
 }

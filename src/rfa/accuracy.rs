@@ -16,7 +16,7 @@ use num_complex::Complex64;
 pub const SCALE_FLOOR: f64 = 1e-12;
 
 /// Error of one entry.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct EntryError {
     pub row: usize,
     pub column: usize,
@@ -29,7 +29,7 @@ pub struct EntryError {
 }
 
 /// Error over a set of entries.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct ErrorSummary {
     pub max_rel: f64,
     pub rms_rel: f64,

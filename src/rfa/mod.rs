@@ -42,7 +42,7 @@ use problem::EntryProblem;
 pub use settings::{LagChoice, LagRule, RfaSettings, Weighting};
 
 /// Q(ik) samples to fit, `q[l][row][column]` at `k[l]` (ascending).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Samples {
     pub k: Vec<f64>,
     pub rows: Vec<String>,
@@ -93,10 +93,10 @@ impl Samples {
 }
 
 /// What the lag optimisation of one lag set gained.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct LagOptimization {
     /// "motion" or "gust".
-    pub set: &'static str,
+    pub set: String,
     pub initial_lags: Vec<f64>,
     pub lags: Vec<f64>,
     /// Total weighted squared error (the minimised objective).
@@ -111,7 +111,7 @@ pub struct LagOptimization {
 }
 
 /// A fitted approximation.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Fit {
     pub samples: Samples,
     pub settings: RfaSettings,
@@ -434,7 +434,7 @@ pub fn fit(samples: &Samples, settings: &RfaSettings) -> Result<Fit, RfaError> {
             }
             let after_error = summarize(&context.errors(&fitted, &lags));
             optimizations.push(LagOptimization {
-                set: name,
+                set: name.to_string(),
                 initial_lags: initial,
                 lags: lags.clone(),
                 objective_before: before,

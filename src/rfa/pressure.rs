@@ -21,7 +21,7 @@ use super::solve;
 use super::{Fit, RfaError};
 
 /// Roger coefficients of every element's Δp/q.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct PressureFit {
     /// `[element][column][term]`: P0, P1, P2, then one per lag of the column's lag set.
     pub coefficients: Vec<Vec<Vec<f64>>>,

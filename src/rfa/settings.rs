@@ -25,7 +25,7 @@ pub const DEFAULT_REGULARIZATION: f64 = 1e-8;
 pub const LAG_DUPLICATE_GAP: f64 = 1e-9;
 
 /// How default lags are spread over the sampled range (k_max = largest sampled k).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum LagRule {
     /// β_j = 1.7 k_max (j / (n + 1))², j = 1..n: the quadratic spread of Karpel's
     /// minimum-state practice, the ZAERO default. Dense at low k, where lags matter.
@@ -45,7 +45,7 @@ impl LagRule {
 }
 
 /// A lag set: a count spread by the rule, or explicit values.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum LagChoice {
     Count(usize),
     Given(Vec<f64>),
@@ -65,7 +65,7 @@ impl LagChoice {
 }
 
 /// How the entries count in the total error that `optimize_lags` minimises.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Weighting {
     /// Each entry's residual over its own max_k |Q_ij(ik)|, so small entries (hinge moments,
     /// cross terms) count as much as large ones.
@@ -75,7 +75,7 @@ pub enum Weighting {
 }
 
 /// The rational form fitted.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// Roger (1977): one lag state per column and lag ([`super::problem`]).
     Roger,
@@ -94,7 +94,7 @@ impl Method {
 }
 
 /// A weight on one entry of Q, by row and column name.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EntryWeight {
     pub row: String,
     pub column: String,
@@ -102,7 +102,7 @@ pub struct EntryWeight {
 }
 
 /// Every option of the fit.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RfaSettings {
     /// Roger's form or the minimum-state form.
     pub method: Method,

@@ -9,6 +9,7 @@ mod dask_example;
 mod determinism;
 mod distributed;
 mod export;
+mod fit_cache;
 mod flight_point;
 mod flutter;
 mod frequency_response;

@@ -71,7 +71,7 @@ pub const SEARCH_ITERATIONS: usize = 40;
 pub const SEARCH_EVALUATIONS: usize = 300;
 
 /// A fitted minimum-state approximation.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct MinimumState {
     /// β_j, R = -diag(β), ascending.
     pub lags: Vec<f64>,
@@ -86,7 +86,7 @@ pub struct MinimumState {
     pub iterations: usize,
     pub converged: bool,
     /// "variable_projection" or "alternating".
-    pub solver: &'static str,
+    pub solver: String,
     /// The weighted objective over the fitted (mode) rows, size penalty included.
     pub objective: f64,
     /// Evaluations of the lag search (0 without it).
@@ -404,7 +404,7 @@ fn fit_within(
         terms: fit.terms,
         iterations,
         converged,
-        solver,
+        solver: solver.to_string(),
         objective,
         lag_evaluations,
     })
@@ -697,7 +697,7 @@ mod tests {
             ],
             iterations: 0,
             converged: true,
-            solver: "variable_projection",
+            solver: "variable_projection".into(),
             objective: 0.0,
             lag_evaluations: 0,
         };
@@ -855,7 +855,7 @@ mod tests {
                     terms: fit.terms.clone(),
                     iterations: 0,
                     converged: true,
-                    solver: "",
+                    solver: String::new(),
                     objective: 0.0,
                     lag_evaluations: 0,
                 }
