@@ -137,11 +137,46 @@ enum Command {
         #[arg(long, value_name = "RAD_PER_S", allow_negative_numbers = true)]
         band: Option<f64>,
     },
+    /// Write a scenario from another program's model.
+    Import {
+        #[command(subcommand)]
+        from: ImportFrom,
+    },
     /// Merge the shard summaries (sweep_summary.shard-i-of-n.json) of a sharded sweep in DIR
     /// into sweep_summary.json and sweep_summary.csv.
     SweepSummary {
         /// The sweep folder (logs/<scenario name>, or the --out of the shards).
         dir: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum ImportFrom {
+    /// A Nastran deck (bulk data, with or without executive and case control): CAERO1,
+    /// PAERO1, AEFACT, AESURF, AELIST, AERO, AEROS, MKAERO1/2, CORD2R/C/S, FLFACT, FLUTTER,
+    /// GRID, SET1, SPLINE1/2; with --modes a punch file's eigenvectors become a modal CSV and
+    /// [structure] kind = "modal". Prints the scenario, or writes it atomically with --out;
+    /// warnings name what is skipped or approximated.
+    Nastran {
+        /// The deck (.bdf, .dat, .nas); INCLUDE files are read relative to it.
+        deck: PathBuf,
+        /// A punch file of eigenvectors ($EIGENVECTOR blocks); needs --out.
+        #[arg(long, value_name = "PUNCH")]
+        modes: Option<PathBuf>,
+        /// The scenario file to write (the modal CSV goes beside it, <stem>_modes.csv)
+        /// [default: print the scenario on stdout].
+        #[arg(long, value_name = "SCENARIO.toml")]
+        out: Option<PathBuf>,
+        /// The Mach number to write, one of the deck's MKAERO [default: the flutter Mach, or
+        /// the first subsonic one].
+        #[arg(long, value_name = "M")]
+        mach: Option<f64>,
+        /// The modes' generalized masses, comma separated [default: 1, mass-normalised modes].
+        #[arg(long, value_name = "M1,M2,..", value_delimiter = ',')]
+        generalized_masses: Option<Vec<f64>>,
+        /// Skip cards doublet does not know with a warning instead of refusing the deck.
+        #[arg(long)]
+        skip_unknown: bool,
     },
 }
 
@@ -161,6 +196,24 @@ fn main() -> ExitCode {
             shard,
             spawn,
         } => cli::run::command(&file, out, shard, spawn),
+        Command::Import {
+            from:
+                ImportFrom::Nastran {
+                    deck,
+                    modes,
+                    out,
+                    mach,
+                    generalized_masses,
+                    skip_unknown,
+                },
+        } => cli::import::nastran(cli::import::Args {
+            deck,
+            modes,
+            out,
+            mach,
+            generalized_masses,
+            skip_unknown,
+        }),
         Command::SweepSummary { dir } => cli::run::merge_command(&dir),
         Command::Export {
             file,

@@ -7,6 +7,7 @@ pub mod export;
 pub mod fit;
 pub mod flutter;
 pub mod frequency;
+pub mod import;
 pub mod progress;
 pub mod run;
 

@@ -336,12 +336,63 @@ pub fn parse_real(field: &str) -> Option<f64> {
 }
 
 impl Card {
-    fn error(&self, field: usize, message: String) -> DeckError {
+    /// An error about data field `i` (0 = the field after the name; named by its Nastran
+    /// field number, the name being field 1).
+    pub fn field_error(&self, i: usize, message: String) -> DeckError {
+        self.error(format!("field {} ({message})", i + 2))
+    }
+
+    /// An error about the card as a whole.
+    pub fn error(&self, message: String) -> DeckError {
         DeckError {
             location: self.location.clone(),
             card: self.name.clone(),
-            message: format!("field {} ({message})", field + 2),
+            message,
         }
+    }
+
+    /// The card and where it is, for messages: "CAERO1 1001 (wing.bdf:12)".
+    pub fn describe(&self) -> String {
+        format!("{} {} ({})", self.name, self.text(0), self.location)
+    }
+
+    /// Data field `i` as an integer, or `default` when blank.
+    pub fn int_or(&self, i: usize, what: &str, default: i64) -> Result<i64, DeckError> {
+        if self.text(i).is_empty() {
+            return Ok(default);
+        }
+        self.int(i, what)
+    }
+
+    /// The integers from field `from` on, blanks skipped, `A THRU B` expanded (SET1, AELIST).
+    pub fn int_list(&self, from: usize, what: &str) -> Result<Vec<i64>, DeckError> {
+        let mut out = Vec::new();
+        let mut i = from;
+        while i < self.fields.len() {
+            let t = self.text(i);
+            if t.is_empty() {
+                i += 1;
+                continue;
+            }
+            if t.eq_ignore_ascii_case("THRU") {
+                let Some(&start) = out.last() else {
+                    return Err(self.field_error(i, format!("{what}: THRU with no first id")));
+                };
+                let end = self.int(i + 1, what)?;
+                if end < start || end - start > 10_000_000 {
+                    return Err(self.field_error(
+                        i + 1,
+                        format!("{what}: {start} THRU {end} must run upwards"),
+                    ));
+                }
+                out.extend(start + 1..=end);
+                i += 2;
+                continue;
+            }
+            out.push(self.int(i, what)?);
+            i += 1;
+        }
+        Ok(out)
     }
 
     /// Data field `i` (0 = the field after the name), "" when absent.
@@ -353,7 +404,7 @@ impl Card {
     pub fn int(&self, i: usize, what: &str) -> Result<i64, DeckError> {
         let t = self.text(i);
         t.parse()
-            .map_err(|_| self.error(i, format!("{what}: expected an integer, got `{t}`")))
+            .map_err(|_| self.field_error(i, format!("{what}: expected an integer, got `{t}`")))
     }
 
     /// Data field `i` as a real, or `default` when blank.
@@ -367,8 +418,9 @@ impl Card {
     /// Data field `i` as a real.
     pub fn real(&self, i: usize, what: &str) -> Result<f64, DeckError> {
         let t = self.text(i);
-        parse_real(t)
-            .ok_or_else(|| self.error(i, format!("{what}: expected a real number, got `{t}`")))
+        parse_real(t).ok_or_else(|| {
+            self.field_error(i, format!("{what}: expected a real number, got `{t}`"))
+        })
     }
 }
 

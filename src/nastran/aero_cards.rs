@@ -1,0 +1,659 @@
+//! The lifting surfaces of a deck, as doublet's planform can hold them (MSC Nastran Quick
+//! Reference Guide, "Bulk Data Entries"):
+//!
+//! - AERO: ACSID VELOCITY REFC RHOREF SYMXZ SYMXY; AEROS: ACSID RCSID REFC REFB REFS SYMXZ
+//!   SYMXY. The reduced frequency is k = ω (REFC/2) / V, so b = REFC/2 (AERO's REFC for
+//!   flutter, AEROS's when there is no AERO). SYMXZ = 1 / -1 is a half model with a symmetric /
+//!   antisymmetric image about y = 0 (doublet's `mirror`); SYMXY (ground effect) is refused.
+//! - CAERO1: EID PID CP NSPAN NCHORD LSPAN LCHORD IGID / X1 Y1 Z1 X12 X4 Y4 Z4 X43. Points 1
+//!   and 4 (leading edge, root and tip) in system CP; the chords X12, X43 along the x axis of
+//!   the aerodynamic system ACSID (the side edges are streamwise). NSPAN/NCHORD equal boxes,
+//!   or (blank or 0) LSPAN/LCHORD name an AEFACT of division fractions 0..1. Boxes are
+//!   numbered from EID chordwise first: EID + NCHORD i_span + i_chord. PID names a PAERO1.
+//! - AESURF: ID LABEL CID1 ALID1 CID2 ALID2 EFF LDW ...: the boxes of AELIST ALID1 rotate
+//!   about the y axis of the rectangular system CID1 (positive: right-handed about +y).
+//!   AELIST: SID E1 E2 ... (`E1 THRU E2` ranges).
+//!
+//! doublet's wing lies in one plane z = 0 of the aerodynamic system: panels with dihedral, at
+//! different heights, or tilted out of plane by their CP are refused by name.
+
+use super::Warning;
+use super::bulk::{Card, Deck, DeckError};
+use super::coords::{Frame, Frames, Kind};
+use crate::geometry::{Mesh, SurfaceSpec};
+
+/// A length below `PLANE_TOLERANCE` times the model's size is zero (points in one plane).
+pub const PLANE_TOLERANCE: f64 = 1e-9;
+
+/// The image about y = 0 of a half model (AERO/AEROS SYMXZ).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Symmetry {
+    None,
+    Symmetric,
+    Antisymmetric,
+}
+
+/// AERO / AEROS.
+#[derive(Debug, Clone)]
+pub struct Reference {
+    /// b = REFC/2.
+    pub semichord: f64,
+    /// The card REFC came from (described).
+    pub source: String,
+    /// RHOREF of AERO (1.0 without it): FLFACT densities are ratios to it.
+    pub rho_ref: f64,
+    pub symmetry: Symmetry,
+    /// The aerodynamic system ACSID (x the flow direction), in basic coordinates.
+    pub frame: Frame,
+}
+
+/// Division points of a panel side: equal boxes or an AEFACT list.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Divisions {
+    Equal(usize),
+    /// The fractions and the AEFACT they came from (described).
+    List(Vec<f64>, String),
+}
+
+impl Divisions {
+    pub fn fractions(&self) -> Vec<f64> {
+        match self {
+            Divisions::Equal(n) => crate::geometry::uniform_divisions(*n),
+            Divisions::List(v, _) => v.clone(),
+        }
+    }
+
+    pub fn count(&self) -> usize {
+        match self {
+            Divisions::Equal(n) => *n,
+            Divisions::List(v, _) => v.len() - 1,
+        }
+    }
+}
+
+/// One CAERO1, in the aerodynamic system (lengths as in the deck).
+#[derive(Debug, Clone)]
+pub struct Panel {
+    pub eid: i64,
+    /// "CAERO1 1001 (file:line)".
+    pub card: String,
+    /// Leading-edge points 1 (root) and 4 (tip), [x, y, z].
+    pub p1: [f64; 3],
+    pub p4: [f64; 3],
+    pub chord_root: f64,
+    pub chord_tip: f64,
+    pub span: Divisions,
+    pub chord: Divisions,
+    /// The PAERO1 it names (described).
+    pub paero: String,
+}
+
+impl Panel {
+    /// Box `id`'s (span, chord) index, when it is one of this panel's.
+    pub fn box_index(&self, id: i64) -> Option<(usize, usize)> {
+        let n = (self.span.count() * self.chord.count()) as i64;
+        let i = id - self.eid;
+        (0..n).contains(&i).then(|| {
+            let nc = self.chord.count() as i64;
+            ((i / nc) as usize, (i % nc) as usize)
+        })
+    }
+
+    /// The box ids (first, last).
+    pub fn box_range(&self) -> (i64, i64) {
+        let n = (self.span.count() * self.chord.count()) as i64;
+        (self.eid, self.eid + n - 1)
+    }
+
+    /// The panel as a doublet surface, lengths over `b`.
+    pub fn spec(&self, name: &str, b: f64, mirror: bool) -> SurfaceSpec {
+        SurfaceSpec {
+            name: name.to_string(),
+            root_le: [self.p1[0] / b, self.p1[1] / b],
+            root_chord: self.chord_root / b,
+            tip_le: [self.p4[0] / b, self.p4[1] / b],
+            tip_chord: self.chord_tip / b,
+            chord_divisions: self.chord.fractions(),
+            span_divisions: self.span.fractions(),
+            mirror,
+        }
+    }
+}
+
+/// One AESURF as a doublet control surface.
+#[derive(Debug, Clone)]
+pub struct Control {
+    /// LABEL in lower case.
+    pub name: String,
+    /// "AESURF 1 (file:line)" and its AELIST.
+    pub card: String,
+    pub aelist: String,
+    /// Index of its panel.
+    pub panel: usize,
+    /// Span fractions [inboard, outboard] and the hinge chord fraction.
+    pub span: [f64; 2],
+    pub hinge_chord_fraction: f64,
+}
+
+/// AERO / AEROS of the deck.
+pub fn reference(
+    deck: &Deck,
+    frames: &Frames,
+    warnings: &mut Vec<Warning>,
+) -> Result<Reference, DeckError> {
+    let single = |name: &'static str| -> Result<Option<&Card>, DeckError> {
+        let mut cards = deck.cards(name);
+        let first = cards.next();
+        if let Some(second) = cards.next() {
+            return Err(second.error(format!(
+                "a deck has one {name}; the first is at {}",
+                first.map(|c| c.location.to_string()).unwrap_or_default()
+            )));
+        }
+        Ok(first)
+    };
+    let aero = single("AERO")?;
+    let aeros = single("AEROS")?;
+    // Field indices (0 = field 2): AERO REFC 2, SYMXZ 4, SYMXY 5; AEROS REFC 2, SYMXZ 5, SYMXY 6.
+    let (card, refc_i, symxz_i, symxy_i) = match (aero, aeros) {
+        (Some(a), _) => (a, 2, 4, 5),
+        (None, Some(s)) => (s, 2, 5, 6),
+        (None, None) => {
+            return Err(DeckError {
+                location: deck
+                    .cards
+                    .first()
+                    .map(|c| c.location.clone())
+                    .unwrap_or_else(|| super::bulk::Location {
+                        file: Default::default(),
+                        line: 0,
+                    }),
+                card: "AERO".into(),
+                message: "the deck has no AERO or AEROS card: doublet needs REFC, the \
+                          reference chord (b = REFC/2)"
+                    .into(),
+            });
+        }
+    };
+    let refc = card.real(refc_i, "REFC")?;
+    if !(refc > 0.0) {
+        return Err(card.field_error(refc_i, format!("REFC must be > 0, got {refc}")));
+    }
+    if let (Some(a), Some(s)) = (aero, aeros) {
+        let refc_s = s.real_or(2, "REFC", refc)?;
+        if (refc_s - refc).abs() > 1e-12 * refc {
+            warnings.push(Warning::on(
+                s,
+                format!(
+                    "REFC {refc_s} differs from AERO's {refc}: b = REFC/2 is taken from AERO (the \
+                     dynamic analyses' card)"
+                ),
+            ));
+        }
+        let sym = |c: &Card, i| c.int_or(i, "SYMXZ", 0);
+        if sym(a, 4)? != sym(s, 5)? {
+            warnings.push(Warning::on(
+                s,
+                "SYMXZ differs from AERO's: AERO's is used".to_string(),
+            ));
+        }
+    }
+    let symmetry = match card.int_or(symxz_i, "SYMXZ", 0)? {
+        0 => Symmetry::None,
+        1 => Symmetry::Symmetric,
+        -1 => Symmetry::Antisymmetric,
+        other => {
+            return Err(card.field_error(
+                symxz_i,
+                format!("SYMXZ must be 1 (symmetric), 0 or -1 (antisymmetric), got {other}"),
+            ));
+        }
+    };
+    let symxy = card.int_or(symxy_i, "SYMXY", 0)?;
+    if symxy != 0 {
+        return Err(card.field_error(
+            symxy_i,
+            format!(
+                "SYMXY = {symxy} (an image about the x-y plane, ground effect): doublet models free \
+                 air only; set SYMXY to 0"
+            ),
+        ));
+    }
+    let acsid = card.int_or(0, "ACSID", 0)?;
+    let frame = frames.get(acsid, card, 0)?.clone();
+    if frame.kind != Kind::Rectangular {
+        return Err(card.field_error(
+            0,
+            format!(
+                "ACSID {acsid} must be a rectangular system (CORD2R), it is {}",
+                frame.source
+            ),
+        ));
+    }
+    let rho_ref = match aero {
+        Some(a) => a.real_or(3, "RHOREF", 1.0)?,
+        None => 1.0,
+    };
+    Ok(Reference {
+        semichord: refc / 2.0,
+        source: format!("{} REFC/2 ({})", card.name, card.location),
+        rho_ref,
+        symmetry,
+        frame,
+    })
+}
+
+/// An AEFACT's division fractions, for field `field` (`what`) of `card`.
+fn aefact(
+    deck: &Deck,
+    id: i64,
+    card: &Card,
+    field: usize,
+    what: &str,
+) -> Result<Divisions, DeckError> {
+    let Some(a) = deck
+        .cards("AEFACT")
+        .find(|a| a.int(0, "SID").ok() == Some(id))
+    else {
+        return Err(card.field_error(field, format!("{what}: AEFACT {id} is not in the deck")));
+    };
+    let mut values = Vec::new();
+    for i in 1..a.fields.len() {
+        if !a.text(i).is_empty() {
+            values.push(a.real(i, "D")?);
+        }
+    }
+    let increasing = values.windows(2).all(|w| w[1] - w[0] >= 1e-6);
+    if values.len() < 2 || values[0] != 0.0 || *values.last().unwrap() != 1.0 || !increasing {
+        return Err(a.error(format!(
+            "as the {what} of {} it must hold increasing division fractions from 0.0 to 1.0 \
+             (at least 1e-6 apart), got {values:?}",
+            card.describe()
+        )));
+    }
+    Ok(Divisions::List(
+        values,
+        format!("AEFACT {id} ({})", a.location),
+    ))
+}
+
+/// The divisions of one side: a count (field `n_i`) or an AEFACT (field `list_i`).
+fn divisions(
+    deck: &Deck,
+    card: &Card,
+    n_i: usize,
+    list_i: usize,
+    names: (&str, &str),
+) -> Result<Divisions, DeckError> {
+    let n = card.int_or(n_i, names.0, 0)?;
+    let list = card.int_or(list_i, names.1, 0)?;
+    match (n, list) {
+        (n, _) if n > 0 => {
+            if n > crate::input::MAX_ELEMENTS as i64 {
+                return Err(card.field_error(n_i, format!("{}: {n} boxes is too many", names.0)));
+            }
+            Ok(Divisions::Equal(n as usize))
+        }
+        (n, l) if n < 0 || l < 0 => Err(card.field_error(
+            if n < 0 { n_i } else { list_i },
+            format!("{} and {} must be >= 0", names.0, names.1),
+        )),
+        (_, 0) => Err(card.field_error(
+            n_i,
+            format!(
+                "{} is blank and so is {}: give a number of boxes or an AEFACT of divisions",
+                names.0, names.1
+            ),
+        )),
+        (_, l) => aefact(deck, l, card, list_i, names.1),
+    }
+}
+
+/// Every CAERO1 of the deck, in deck order, in the aerodynamic system, checked to lie in one
+/// plane; other aerodynamic elements are refused (CAERO3/4/5/7: other theories) or skipped with
+/// a warning (CAERO2 bodies).
+pub fn panels(
+    deck: &Deck,
+    frames: &Frames,
+    reference: &Reference,
+    warnings: &mut Vec<Warning>,
+) -> Result<Vec<Panel>, DeckError> {
+    for name in ["CAERO3", "CAERO4", "CAERO5", "CAERO7", "BAERO"] {
+        if let Some(c) = deck.cards(name).next() {
+            return Err(c.error(format!(
+                "{name} is not a doublet-lattice panel (supersonic, strip or other theory): \
+                 doublet reads CAERO1 lifting surfaces"
+            )));
+        }
+    }
+    for c in deck.cards("CAERO2") {
+        warnings.push(Warning::on(
+            c,
+            format!(
+                "body {} skipped: doublet models lifting surfaces only (the interference of \
+                 the body with the panels is lost)",
+                c.text(0)
+            ),
+        ));
+    }
+    let mut panels: Vec<Panel> = Vec::new();
+    for card in deck.cards("CAERO1") {
+        let eid = card.int(0, "EID")?;
+        if let Some(p) = panels.iter().find(|p| p.eid == eid) {
+            return Err(card.field_error(0, format!("EID {eid} is also {}", p.card)));
+        }
+        let pid = card.int(1, "PID")?;
+        let Some(paero) = deck
+            .cards("PAERO1")
+            .find(|p| p.int(0, "PID").ok() == Some(pid))
+        else {
+            return Err(card.field_error(1, format!("PID: PAERO1 {pid} is not in the deck")));
+        };
+        if (1..7).any(|i| !paero.text(i).is_empty()) {
+            warnings.push(Warning::on(
+                paero,
+                format!("the bodies listed on PAERO1 {pid} are skipped (lifting surfaces only)"),
+            ));
+        }
+        let cp = card.int_or(2, "CP", 0)?;
+        let cp_frame = frames.get(cp, card, 2)?;
+        let span = divisions(deck, card, 3, 5, ("NSPAN", "LSPAN"))?;
+        let chord = divisions(deck, card, 4, 6, ("NCHORD", "LCHORD"))?;
+        let point = |i: usize, names: [&str; 3]| -> Result<[f64; 3], DeckError> {
+            let p = [
+                card.real_or(i, names[0], 0.0)?,
+                card.real_or(i + 1, names[1], 0.0)?,
+                card.real_or(i + 2, names[2], 0.0)?,
+            ];
+            Ok(reference.frame.point_from_basic(cp_frame.point_to_basic(p)))
+        };
+        let p1 = point(8, ["X1", "Y1", "Z1"])?;
+        let p4 = point(12, ["X4", "Y4", "Z4"])?;
+        let chord_root = card.real(11, "X12")?;
+        let chord_tip = card.real_or(15, "X43", 0.0)?;
+        if !(chord_root > 0.0) {
+            return Err(card.field_error(
+                11,
+                format!("X12 (the root chord) must be > 0, got {chord_root}"),
+            ));
+        }
+        if chord_tip < 0.0 {
+            return Err(card.field_error(
+                15,
+                format!("X43 (the tip chord) must be >= 0, got {chord_tip}"),
+            ));
+        }
+        let size = chord_root
+            .max((p4[1] - p1[1]).abs())
+            .max((p4[0] - p1[0]).abs());
+        if (p4[1] - p1[1]).abs() <= PLANE_TOLERANCE * size {
+            return Err(card.error(format!(
+                "points 1 and 4 have the same y ({} in the aerodynamic system): the panel has \
+                 no span in the x-y plane (a vertical panel?); doublet's surfaces lie in z = 0",
+                p1[1]
+            )));
+        }
+        if (p4[2] - p1[2]).abs() > PLANE_TOLERANCE * size {
+            let dihedral = ((p4[2] - p1[2]) / (p4[1] - p1[1])).atan().to_degrees();
+            let why = if cp != 0 {
+                format!(" (through CP = {cp}, {})", cp_frame.source)
+            } else {
+                String::new()
+            };
+            return Err(card.error(format!(
+                "points 1 and 4 lie at z = {} and {} in the aerodynamic system{why}: a dihedral of \
+                 {dihedral:.4} deg tilts the panel out of the plane; doublet's surfaces lie in one \
+                 plane z = const",
+                p1[2], p4[2]
+            )));
+        }
+        if let Some(first) = panels.first() {
+            let scale = size.max(first.chord_root);
+            if (p1[2] - first.p1[2]).abs() > PLANE_TOLERANCE * scale {
+                return Err(card.error(format!(
+                    "lies at z = {} but {} at z = {} (in the aerodynamic system): doublet's \
+                     surfaces lie in one plane",
+                    p1[2], first.card, first.p1[2]
+                )));
+            }
+        }
+        if card.int_or(7, "IGID", 0).is_err() {
+            return Err(card.field_error(7, "IGID must be an integer".into()));
+        }
+        panels.push(Panel {
+            eid,
+            card: card.describe(),
+            p1,
+            p4,
+            chord_root,
+            chord_tip,
+            span,
+            chord,
+            paero: paero.describe(),
+        });
+    }
+    if panels.is_empty() {
+        return Err(DeckError {
+            location: deck.cards.first().map(|c| c.location.clone()).unwrap_or(
+                super::bulk::Location {
+                    file: Default::default(),
+                    line: 0,
+                },
+            ),
+            card: "CAERO1".into(),
+            message: "the deck has no CAERO1 panel".into(),
+        });
+    }
+    if reference.symmetry != Symmetry::None
+        && let Some(p) = panels.iter().find(|p| p.p1[1] < 0.0 || p.p4[1] < 0.0)
+    {
+        return Err(DeckError {
+            location: p_location(deck, p.eid),
+            card: "CAERO1".into(),
+            message: format!(
+                "{} reaches y < 0 in a half model (SYMXZ of {}): the modelled half lies at y >= 0",
+                p.card, reference.source
+            ),
+        });
+    }
+    overlap(deck, &panels, reference)?;
+    Ok(panels)
+}
+
+fn p_location(deck: &Deck, eid: i64) -> super::bulk::Location {
+    deck.cards("CAERO1")
+        .find(|c| c.int(0, "EID").ok() == Some(eid))
+        .map(|c| c.location.clone())
+        .expect("a panel comes from a CAERO1")
+}
+
+/// Two panels over the same place (their boxes, images included, overlap).
+fn overlap(deck: &Deck, panels: &[Panel], reference: &Reference) -> Result<(), DeckError> {
+    let b = reference.semichord;
+    let mirror = reference.symmetry != Symmetry::None;
+    let mesh = Mesh::new(
+        panels
+            .iter()
+            .map(|p| p.spec(&p.eid.to_string(), b, mirror))
+            .collect(),
+    );
+    if let Some((a, c)) = mesh.overlap() {
+        let (ea, ec) = (&mesh.elements[a], &mesh.elements[c]);
+        let (first, second) = if ea.surface <= ec.surface {
+            (ea, ec)
+        } else {
+            (ec, ea)
+        };
+        let pa = &panels[first.surface];
+        let pb = &panels[second.surface];
+        let image = |e: &crate::geometry::Element| {
+            if e.image_of.is_some() {
+                "the mirror image of "
+            } else {
+                ""
+            }
+        };
+        return Err(DeckError {
+            location: p_location(deck, pb.eid),
+            card: "CAERO1".into(),
+            message: format!(
+                "the boxes of {}{} overlap those of {}{}: two lifting surfaces in one place",
+                image(second),
+                pb.card,
+                image(first),
+                pa.card
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Every AESURF as a control surface of its panel's boxes.
+pub fn controls(
+    deck: &Deck,
+    frames: &Frames,
+    reference: &Reference,
+    panels: &[Panel],
+    warnings: &mut Vec<Warning>,
+) -> Result<Vec<Control>, DeckError> {
+    let mut out: Vec<Control> = Vec::new();
+    for card in deck.cards("AESURF") {
+        let label = card.text(1).to_ascii_lowercase();
+        if label.is_empty() {
+            return Err(card.field_error(1, "LABEL is blank".into()));
+        }
+        if out.iter().any(|c| c.name == label) {
+            return Err(card.field_error(1, format!("LABEL {label} is used twice")));
+        }
+        let alid = card.int(3, "ALID1")?;
+        let Some(list) = deck
+            .cards("AELIST")
+            .find(|l| l.int(0, "SID").ok() == Some(alid))
+        else {
+            return Err(card.field_error(3, format!("ALID1: AELIST {alid} is not in the deck")));
+        };
+        let boxes = list.int_list(1, "E")?;
+        let Some(&first) = boxes.first() else {
+            return Err(list.error("lists no boxes".into()));
+        };
+        let Some(panel) = panels.iter().position(|p| p.box_index(first).is_some()) else {
+            return Err(list.error(format!("box {first} is not a box of any CAERO1")));
+        };
+        let p = &panels[panel];
+        let mut cells = Vec::new();
+        for &id in &boxes {
+            match p.box_index(id) {
+                Some(ij) => cells.push(ij),
+                None => {
+                    return Err(list.error(format!(
+                        "box {id} is not on {} (boxes {}..{}) like box {first}: doublet's control \
+                         surface lies on one panel",
+                        p.card,
+                        p.box_range().0,
+                        p.box_range().1
+                    )));
+                }
+            }
+        }
+        cells.sort();
+        cells.dedup();
+        let (s0, s1) = (cells[0].0, cells.last().unwrap().0);
+        let c0 = cells.iter().map(|c| c.1).min().unwrap();
+        let nc = p.chord.count();
+        let full = (s1 - s0 + 1) * (nc - c0);
+        if cells.len() != full || c0 == 0 {
+            return Err(list.error(format!(
+                "as the boxes of {}: doublet's control surface is every box aft of one chordwise \
+                 division (not the leading edge) to the trailing edge over consecutive strips; \
+                 these {} boxes are not (strips {s0}..{s1}, from chordwise box {c0} of {nc} would \
+                 be {full} boxes)",
+                card.describe(),
+                cells.len()
+            )));
+        }
+        let span_f = p.span.fractions();
+        let chord_f = p.chord.fractions();
+        let control = Control {
+            name: label,
+            card: card.describe(),
+            aelist: list.describe(),
+            panel,
+            span: [span_f[s0], span_f[s1 + 1]],
+            hinge_chord_fraction: chord_f[c0],
+        };
+        hinge_check(card, frames, reference, p, &control, warnings)?;
+        if !card.text(5).is_empty() {
+            warnings.push(Warning::on(
+                card,
+                "CID2/ALID2 (a second surface) skipped: doublet deflects the mirror image of a \
+                 half model with the same sign, and a full model's other side needs its own AESURF",
+            ));
+        }
+        out.push(control);
+    }
+    Ok(out)
+}
+
+/// The AESURF's hinge axis (the y axis of CID1) against the boxes' chordwise boundary that
+/// doublet rotates about: warnings when it lies elsewhere or points inboard.
+fn hinge_check(
+    card: &Card,
+    frames: &Frames,
+    reference: &Reference,
+    panel: &Panel,
+    control: &Control,
+    warnings: &mut Vec<Warning>,
+) -> Result<(), DeckError> {
+    let cid = card.int(2, "CID1")?;
+    let frame = frames.get(cid, card, 2)?;
+    if frame.kind != Kind::Rectangular {
+        return Err(card.field_error(
+            2,
+            format!("CID1 {cid} must be rectangular ({})", frame.source),
+        ));
+    }
+    let origin = reference.frame.point_from_basic(frame.origin);
+    let axis = reference.frame.vector_from_basic(frame.axes[1]);
+    let at = |eta: f64| {
+        let x = panel.p1[0] + eta * (panel.p4[0] - panel.p1[0]);
+        let c = panel.chord_root + eta * (panel.chord_tip - panel.chord_root);
+        [
+            x + control.hinge_chord_fraction * c,
+            panel.p1[1] + eta * (panel.p4[1] - panel.p1[1]),
+            panel.p1[2],
+        ]
+    };
+    // Distance of a point from the axis line: |(p - o) x a|.
+    let distance = |p: [f64; 3]| {
+        let d = [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
+        let c = [
+            d[1] * axis[2] - d[2] * axis[1],
+            d[2] * axis[0] - d[0] * axis[2],
+            d[0] * axis[1] - d[1] * axis[0],
+        ];
+        (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()
+    };
+    let off = distance(at(control.span[0])).max(distance(at(control.span[1])));
+    if off > 1e-6 * panel.chord_root {
+        warnings.push(Warning::on(
+            card,
+            format!(
+                "the hinge axis (y of CID1 {cid}, {}) passes up to {off:.6e} from the boxes' \
+                 leading edge at chord fraction {}: doublet rotates the surface about that box \
+                 boundary",
+                frame.source, control.hinge_chord_fraction
+            ),
+        ));
+    }
+    if axis[1] < 0.0 {
+        warnings.push(Warning::on(
+            card,
+            format!(
+                "the y axis of CID1 {cid} points to -y: Nastran's positive deflection of {} is \
+                 trailing edge up, doublet's is trailing edge down",
+                control.name
+            ),
+        ));
+    }
+    Ok(())
+}
