@@ -174,6 +174,10 @@ enum ImportFrom {
         /// The modes' generalized masses, comma separated [default: 1, mass-normalised modes].
         #[arg(long, value_name = "M1,M2,..", value_delimiter = ',')]
         generalized_masses: Option<Vec<f64>>,
+        /// The deck's consistent unit system, written as [reference] units: SI, mm-t-s,
+        /// in-lbf-s or ft-slug-s [default: SI, with a note in the file].
+        #[arg(long, value_name = "NAME")]
+        units: Option<String>,
         /// Skip cards doublet does not know with a warning instead of refusing the deck.
         #[arg(long)]
         skip_unknown: bool,
@@ -204,6 +208,7 @@ fn main() -> ExitCode {
                     out,
                     mach,
                     generalized_masses,
+                    units,
                     skip_unknown,
                 },
         } => cli::import::nastran(cli::import::Args {
@@ -213,6 +218,7 @@ fn main() -> ExitCode {
             mach,
             generalized_masses,
             skip_unknown,
+            units,
         }),
         Command::SweepSummary { dir } => cli::run::merge_command(&dir),
         Command::Export {

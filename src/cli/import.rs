@@ -1,5 +1,5 @@
 //! `doublet import nastran DECK [--modes PUNCH] [--out SCENARIO.toml] [--mach M]
-//! [--generalized-masses m1,m2,..] [--skip-unknown]`: a Nastran deck as a scenario. Without
+//! [--generalized-masses m1,m2,..] [--units NAME] [--skip-unknown]`: a Nastran deck as a scenario. Without
 //! `--out` the scenario is printed on stdout (the modes then need `--out`: their CSV is written
 //! beside the scenario, `<stem>_modes.csv`). Either way the scenario is loaded by doublet's own
 //! parser before anything is written, and the files are written atomically.
@@ -19,6 +19,7 @@ pub struct Args {
     pub mach: Option<f64>,
     pub generalized_masses: Option<Vec<f64>>,
     pub skip_unknown: bool,
+    pub units: Option<String>,
 }
 
 /// A usable run name from a file stem (letters, digits, - _ .; others become _).
@@ -65,6 +66,7 @@ pub fn nastran(a: Args) -> anyhow::Result<()> {
         modes_file: format!("{stem}_modes.csv"),
         name: stem.clone(),
         skip_unknown: a.skip_unknown,
+        units: a.units.clone(),
     };
     let imported = import(&deck, &options)?;
     super::warn(&imported.warnings);

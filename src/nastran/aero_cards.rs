@@ -518,7 +518,20 @@ pub fn controls(
 ) -> Result<Vec<Control>, DeckError> {
     let mut out: Vec<Control> = Vec::new();
     for card in deck.cards("AESURF") {
-        let label = card.text(1).to_ascii_lowercase();
+        // LABEL as a doublet name (it names output columns and plot files): lower case,
+        // letters, digits, - and _.
+        let label: String = card
+            .text(1)
+            .to_ascii_lowercase()
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
         if label.is_empty() {
             return Err(card.field_error(1, "LABEL is blank".into()));
         }

@@ -35,6 +35,8 @@ pub struct Flutter {
     pub machs: Vec<f64>,
     /// Velocities (PK family, absolute values) or reduced frequencies (K, KE).
     pub values: Vec<f64>,
+    /// The FLFACTs of DENS, MACH and RFREQ/VEL (described).
+    pub sources: [String; 3],
 }
 
 /// The Mach number doublet solves and its k list: `wanted`, else the flutter Mach, else the
@@ -259,12 +261,14 @@ pub fn flutter(
         // QRG FLUTTER remark: a negative velocity asks for the eigenvectors at it.
         values = values.iter().map(|v| v.abs()).collect();
     }
+    let source = |i: usize| format!("FLFACT {} of {}", card.text(i), card.name);
     Ok(Some(Flutter {
         card: card.describe(),
         method,
         densities,
         machs,
         values,
+        sources: [source(2), source(3), source(4)],
     }))
 }
 

@@ -30,6 +30,8 @@ pub struct Options {
     pub name: String,
     /// Cards doublet does not know become warnings instead of errors.
     pub skip_unknown: bool,
+    /// The deck's consistent unit system (`reference.units`); default "SI", with a note.
+    pub units: Option<String>,
 }
 
 /// The scenario text, the modal CSV (with `--modes`) and the warnings.
@@ -462,14 +464,21 @@ impl Writer<'_> {
         if let Some(sol) = &deck.solution {
             self.line(&format!("# Executive control: SOL {sol}."));
         }
-        self.line("# A deck carries no units: reference.units says which consistent system its");
-        self.line("# numbers are in (\"SI\", \"mm-t-s\", \"in-lbf-s\", \"ft-slug-s\"); set it to the deck's.");
+        if options.units.is_none() {
+            self.line(
+                "# A deck carries no units: reference.units says which consistent system its",
+            );
+            self.line("# numbers are in (\"SI\", \"mm-t-s\", \"in-lbf-s\", \"ft-slug-s\"); set it to the deck's.");
+        }
         self.key("name", &quoted(&options.name), "");
         self.line("");
         self.line("[reference]");
         let r = self.reference;
         self.key("semichord", &num(r.semichord), &r.source);
-        self.key("units", "\"SI\"", "assumed: see above");
+        match &options.units {
+            Some(u) => self.key("units", &quoted(u), "--units"),
+            None => self.key("units", "\"SI\"", "assumed: see above"),
+        }
     }
 
     fn flow(&mut self, f: &Frequencies) {
@@ -557,12 +566,20 @@ impl Writer<'_> {
         }
         self.line("");
         self.line("# Rigid modes and the control surfaces (no --modes given).");
+        // The rigid modes give way to a control surface of their name.
+        let free = |n: &str| {
+            if controls.iter().any(|c| c.name == n) {
+                quoted(&format!("rigid_{n}"))
+            } else {
+                quoted(n)
+            }
+        };
         self.line("[[aero.mode]]");
-        self.key("name", "\"heave\"", "");
+        self.key("name", &free("heave"), "");
         self.key("kind", "\"heave\"", "");
         self.line("");
         self.line("[[aero.mode]]");
-        self.key("name", "\"pitch\"", "");
+        self.key("name", &free("pitch"), "");
         self.key("kind", "\"pitch\"", "");
         self.key("axis_x", &num(moment_axis_x), "the moment axis");
         for c in controls {
@@ -743,7 +760,11 @@ impl Writer<'_> {
         self.line("");
         self.line("[flutter]");
         match airspeeds {
-            Airspeeds::List(v) => self.key("airspeeds", &list(&v), "VEL (FLFACT), absolute values"),
+            Airspeeds::List(v) => self.key(
+                "airspeeds",
+                &list(&v),
+                &format!("VEL: {}, absolute values", f.sources[2]),
+            ),
             Airspeeds::Range(lo, hi) => {
                 self.key("airspeed_range", &list(&[lo, hi]), &why);
                 self.key("n_airspeeds", "41", "");

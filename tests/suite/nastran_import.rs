@@ -128,6 +128,69 @@ fn pynastran_decks_import_to_their_box_corners() {
         "nastran_import: worst corner difference against pyNastran {worst:e} (model size 3.5)"
     );
     assert!(worst <= 1e-12 * 3.5, "{worst:e}");
+    // With modes at its six grids: the spline's panel, the FLUTTER analysis.
+    let grids = [
+        (101, 0.1, 0.0),
+        (102, 0.9, 0.0),
+        (103, 0.3, 1.5),
+        (104, 1.0, 1.5),
+        (105, 0.7, 3.0),
+        (106, 1.05, 3.0),
+    ];
+    let vectors: Vec<Vec<(i64, [f64; 6])>> = (0..2)
+        .map(|m| {
+            grids
+                .iter()
+                .map(|&(id, x, y): &(i64, f64, f64)| {
+                    let tz = if m == 0 {
+                        0.01 * y * y
+                    } else {
+                        0.02 * y * (x - 0.4)
+                    };
+                    (id, [0.0, 0.0, seven(tz), 0.0, 0.0, 0.0])
+                })
+                .collect()
+        })
+        .collect();
+    let lambdas = [seven(400.0), seven(3600.0)];
+    std::fs::write(dir.join("modes.pch"), punch_text(&lambdas, &vectors)).unwrap();
+    let out = dir.join("with_modes.toml");
+    doublet_ok([
+        OsStr::new("import"),
+        OsStr::new("nastran"),
+        dir.join("small.bdf").as_os_str(),
+        OsStr::new("--modes"),
+        dir.join("modes.pch").as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    let s: toml::Table = std::fs::read_to_string(&out).unwrap().parse().unwrap();
+    let floats = |v: &toml::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_float().unwrap())
+            .collect()
+    };
+    assert_eq!(
+        s["structure"]["surfaces"].as_array().unwrap(),
+        &[toml::Value::from("caero1_1001")],
+        "SPLINE1 501 reaches CAERO1 1001 only"
+    );
+    assert_eq!(floats(&s["structure"]["stiffness"]), lambdas);
+    assert_eq!(floats(&s["rfa"]["k"]), [0.0, 0.05, 0.1, 0.2, 0.4, 0.8]);
+    assert_eq!(
+        s["flight"]["density"].as_float(),
+        Some(1.225),
+        "FLFACT 1 (1.0) x RHOREF"
+    );
+    assert_eq!(floats(&s["flutter"]["airspeeds"]), [50.0, 100.0, 150.0]);
+    assert_eq!(s["flutter"]["method"].as_str(), Some("pk"));
+    assert_eq!(
+        s["flow"]["mach"].as_float(),
+        Some(0.5),
+        "FLFACT 2, the flutter Mach"
+    );
 }
 
 // ---- Round trip ----------------------------------------------------------------------------
@@ -431,6 +494,55 @@ fn seven(v: f64) -> f64 {
     e13(v).parse().unwrap()
 }
 
+/// A punch file of real eigenvectors (Nastran Reference Guide, punch output): 80-column
+/// lines with the sequence number in 73-80, `$EIGENVALUE = λ MODE = n`, then `ID G T1 T2 T3`
+/// and `-CONT- R1 R2 R3` per grid.
+fn punch_text(lambdas: &[f64], vectors: &[Vec<(i64, [f64; 6])>]) -> String {
+    let mut punch = String::new();
+    let mut seq = 0;
+    let mut line = |text: String| {
+        seq += 1;
+        punch += &format!("{text:<72}{seq:>8}\n");
+    };
+    line("$TITLE   = PUNCH TEST".into());
+    line("$SUBTITLE=".into());
+    line("$LABEL   =".into());
+    for (m, (lambda, vector)) in lambdas.iter().zip(vectors).enumerate() {
+        line("$EIGENVECTOR".into());
+        line("$REAL OUTPUT".into());
+        line("$SUBCASE ID =           1".into());
+        line(format!(
+            "$EIGENVALUE = {:>14}  MODE = {:>5}",
+            e13(*lambda),
+            m + 1
+        ));
+        for (id, v) in vector {
+            line(format!(
+                "{id:>10}       G{:>18}{:>18}{:>18}",
+                e13(v[0]),
+                e13(v[1]),
+                e13(v[2])
+            ));
+            line(format!(
+                "-CONT-            {:>18}{:>18}{:>18}",
+                e13(v[3]),
+                e13(v[4]),
+                e13(v[5])
+            ));
+        }
+    }
+    punch
+}
+
+/// The numbers of a modal CSV, comment lines and the header left out.
+fn csv_rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect()
+}
+
 #[test]
 fn punch_file_modes_import_to_the_csv_they_came_from() {
     let dir = temp_dir("nastran_import", "punch");
@@ -460,51 +572,21 @@ fn punch_file_modes_import_to_the_csv_they_came_from() {
     };
     let mut csv =
         String::from("x, y, mode1.tz, mode1.rx, mode1.ry, mode2.tz, mode2.rx, mode2.ry\n");
-    let mut punch = String::new();
-    let mut seq = 0;
-    let mut line = |punch: &mut String, text: String| {
-        seq += 1;
-        *punch += &format!("{text:<72}{seq:>8}\n");
-    };
-    line(&mut punch, "$TITLE   = PUNCH TEST".into());
-    line(&mut punch, "$SUBTITLE=".into());
-    line(&mut punch, "$LABEL   =".into());
-    for (m, lambda) in lambdas.iter().enumerate() {
-        line(&mut punch, "$EIGENVECTOR".into());
-        line(&mut punch, "$REAL OUTPUT".into());
-        line(&mut punch, "$SUBCASE ID =           1".into());
-        line(
-            &mut punch,
-            format!("$EIGENVALUE = {:>14}  MODE = {:>5}", e13(*lambda), m + 1),
-        );
-        for &(id, x, y) in &grids {
-            let [tz, rx, ry] = shape(m, x, y);
-            // In system 7 (grids 6 on): components (v_y, -v_x, v_z).
-            let (t, r) = if id >= 6 {
-                ([0.0, 0.0, tz], [ry, -rx, 0.0])
-            } else {
-                ([0.0, 0.0, tz], [rx, ry, 0.0])
-            };
-            line(
-                &mut punch,
-                format!(
-                    "{id:>10}       G{:>18}{:>18}{:>18}",
-                    e13(t[0]),
-                    e13(t[1]),
-                    e13(t[2])
-                ),
-            );
-            line(
-                &mut punch,
-                format!(
-                    "-CONT-            {:>18}{:>18}{:>18}",
-                    e13(r[0]),
-                    e13(r[1]),
-                    e13(r[2])
-                ),
-            );
-        }
-    }
+    // The punch holds the vectors in CD: in system 7 (grids 6 on) the components of v are
+    // (v_y, -v_x, v_z).
+    let vectors: Vec<Vec<(i64, [f64; 6])>> = (0..2)
+        .map(|m| {
+            grids
+                .iter()
+                .map(|&(id, x, y)| {
+                    let [tz, rx, ry] = shape(m, x, y);
+                    let r = if id >= 6 { [ry, -rx] } else { [rx, ry] };
+                    (id, [0.0, 0.0, tz, r[0], r[1], 0.0])
+                })
+                .collect()
+        })
+        .collect();
+    let punch = punch_text(&lambdas, &vectors);
     for &(_, x, y) in &grids {
         let (a, c) = (shape(0, x, y), shape(1, x, y));
         csv += &format!(
@@ -538,19 +620,12 @@ fn punch_file_modes_import_to_the_csv_they_came_from() {
         OsStr::new("--out"),
         out.as_os_str(),
     ]);
-    let parse = |text: &str| -> Vec<Vec<f64>> {
-        text.lines()
-            .filter(|l| !l.starts_with('#'))
-            .skip(1)
-            .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
-            .collect()
-    };
     let written = std::fs::read_to_string(dir.join("wing_modes.csv")).unwrap();
     assert!(
         written.lines().any(|l| l == csv.lines().next().unwrap()),
         "{written}"
     );
-    let (a, b) = (parse(&csv), parse(&written));
+    let (a, b) = (csv_rows(&csv), csv_rows(&written));
     assert_eq!(a.len(), b.len());
     let mut worst: f64 = 0.0;
     for (ra, rb) in a.iter().zip(&b) {
@@ -594,6 +669,46 @@ fn punch_file_modes_import_to_the_csv_they_came_from() {
     for (w, l) in omegas.iter().zip(lambdas) {
         assert!((w - l.sqrt()).abs() <= 1e-12 * w, "{w} vs √{l}");
     }
+    // tools/op2_modes.py's punch writer, given the same modes, imports to the same CSV.
+    let Some(python) = tool_or_skip(
+        "DOUBLET_NASTRAN_PYTHON",
+        "nastran_import (tools/op2_modes.py write_punch)",
+        "a python with pyNastran: tests/python/requirements-nastran.txt",
+    ) else {
+        return;
+    };
+    let tools = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tools");
+    let from_tool = dir.join("tool.pch");
+    let ids: Vec<i64> = vectors[0].iter().map(|g| g.0).collect();
+    let values: Vec<Vec<[f64; 6]>> = vectors
+        .iter()
+        .map(|m| m.iter().map(|g| g.1).collect())
+        .collect();
+    let script = format!(
+        "import sys; sys.path.insert(0, {tools:?}); from op2_modes import write_punch; \
+         write_punch({from_tool:?}, 'T', [1, 2], {lambdas:?}, {ids:?}, {values:?}); print('punch written')"
+    );
+    run_checked(
+        Command::new(&python).arg("-c").arg(&script),
+        "write_punch",
+        "punch written",
+    );
+    let out2 = dir.join("tool").join("wing.toml");
+    doublet_ok([
+        OsStr::new("import"),
+        OsStr::new("nastran"),
+        deck_path.as_os_str(),
+        OsStr::new("--modes"),
+        from_tool.as_os_str(),
+        OsStr::new("--out"),
+        out2.as_os_str(),
+    ]);
+    let again = std::fs::read_to_string(dir.join("tool/wing_modes.csv")).unwrap();
+    assert_eq!(
+        csv_rows(&again),
+        b,
+        "the op2 tool's punch imports to the same modes"
+    );
 }
 
 // ---- Bad decks -------------------------------------------------------------------------------
@@ -703,4 +818,46 @@ fn op2_tool_is_import_clean() {
         "op2_modes.py --help",
         "usage: op2_modes.py",
     );
+}
+
+#[test]
+fn gusts_units_and_names() {
+    // A control surface named PITCH (boxes 1006 and 1008: chordwise box 1 of strips 2 and 3),
+    // a GUST and a TABRND1 (reported in the file), units given, an unknown card skipped.
+    let text = format!(
+        "{GOOD}AESURF,1,PITCH,0,600\nAELIST,600,1006,1008\nGUST,1,2,0.01,0.0,100.\nTABRND1,5\nXYZ1,3\n"
+    );
+    let deck = Deck::parse(&text, Path::new("g.bdf")).unwrap();
+    let mut o = options("g");
+    assert!(
+        import(&deck, &o)
+            .unwrap_err()
+            .to_string()
+            .contains("g.bdf:11: XYZ1: unknown card")
+    );
+    o.skip_unknown = true;
+    o.units = Some("in-lbf-s".into());
+    let imported = import(&deck, &o).unwrap();
+    let case = doublet::input::parse(&imported.scenario, Path::new("g.toml"))
+        .unwrap_or_else(|e| panic!("{e}\n{}", imported.scenario));
+    let names: Vec<&str> = case.model.modes.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(names, ["heave", "rigid_pitch", "pitch"]);
+    assert_eq!(case.units.name(), "in-lbf-s");
+    assert!(
+        imported.scenario.contains("# GUST 1 (g.bdf:9): WG = 0.01"),
+        "{}",
+        imported.scenario
+    );
+    assert!(imported.scenario.contains("# TABRND1 5 (g.bdf:10)"));
+    let warnings: Vec<String> = imported.warnings.iter().map(|w| w.to_string()).collect();
+    for w in [
+        "g.bdf:9: GUST: not translated",
+        "g.bdf:10: TABRND1",
+        "g.bdf:11: XYZ1: unknown card",
+    ] {
+        assert!(
+            warnings.iter().any(|x| x.starts_with(w)),
+            "{w}: {warnings:?}"
+        );
+    }
 }
