@@ -11,8 +11,11 @@ prints the generalized masses of the eigenvalue table (LAMA), the `--generalized
 `doublet import nastran DECK --modes MODEL_modes.pch --out SCENARIO.toml`. The grid positions
 and CD systems come from the deck, as for a punch file from Nastran itself.
 
-Checked: tests/suite/nastran_import.rs runs `--help` and writes a punch with write_punch()
-that doublet imports back (no Nastran on the test machine to make an OP2).
+Checked (tests/suite/nastran_import.rs; no Nastran on the test machine): an OP2 of known
+modes written by pyNastran's OP2 writer (tests/python/nastran_op2.py) goes through this
+script and `doublet import nastran --modes` to the modal CSV it was made from; write_punch()
+alone too. pyNastran's writer skips the LAMA table, so the generalized masses printed from
+it are untested.
 """
 
 import argparse

@@ -41,6 +41,41 @@ fn import_text(text: &str, file: &str) -> Result<Imported, String> {
     import(&deck, &options("t")).map_err(|e| e.to_string())
 }
 
+/// The largest distance of a mesh corner (times b) from the nearest corner of its box in
+/// `boxes` (box id -> corners [x, y, z] at z = 0), surface i being the CAERO1 `eids[i]`.
+/// Box EID + NCHORD i_span + i_chord is element (surface offset) + the same index: doublet
+/// stores each surface strip by strip, leading edge first.
+fn worst_corner(
+    mesh: &doublet::geometry::Mesh,
+    b: f64,
+    boxes: &serde_json::Map<String, Value>,
+    eids: &[i64],
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    let mut offset = 0;
+    for (spec, eid) in mesh.surfaces.iter().zip(eids) {
+        let n = (spec.chord_divisions.len() - 1) * (spec.span_divisions.len() - 1);
+        for i in 0..n {
+            let element = &mesh.elements[offset + i];
+            let want = boxes[&(eid + i as i64).to_string()].as_array().unwrap();
+            for corner in &element.corners {
+                let (x, y) = (corner[0] * b, corner[1] * b);
+                let nearest = want
+                    .iter()
+                    .map(|p| {
+                        let p = p.as_array().unwrap();
+                        assert_eq!(p[2].as_f64().unwrap(), 0.0);
+                        (p[0].as_f64().unwrap() - x).hypot(p[1].as_f64().unwrap() - y)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(nearest);
+            }
+        }
+        offset += n;
+    }
+    worst
+}
+
 #[test]
 fn pynastran_decks_import_to_their_box_corners() {
     let Some(python) = tool_or_skip(
@@ -95,30 +130,7 @@ fn pynastran_decks_import_to_their_box_corners() {
         assert!(case.model.mesh.is_half_model());
         let mesh = &case.model.mesh;
         assert_eq!(mesh.n_primary, boxes.len());
-        // Box EID + NCHORD i_span + i_chord is element (surface offset) + the same index:
-        // doublet stores each surface strip by strip, leading edge first.
-        let mut offset = 0;
-        for (s, eid) in [(0, 1001), (1, 2001)] {
-            let spec = &mesh.surfaces[s];
-            let n = (spec.chord_divisions.len() - 1) * (spec.span_divisions.len() - 1);
-            for i in 0..n {
-                let element = &mesh.elements[offset + i];
-                let want = boxes[&(eid + i as i64).to_string()].as_array().unwrap();
-                for corner in &element.corners {
-                    let (x, y) = (corner[0] * b, corner[1] * b);
-                    let nearest = want
-                        .iter()
-                        .map(|p| {
-                            let p = p.as_array().unwrap();
-                            assert_eq!(p[2].as_f64().unwrap(), 0.0);
-                            (p[0].as_f64().unwrap() - x).hypot(p[1].as_f64().unwrap() - y)
-                        })
-                        .fold(f64::INFINITY, f64::min);
-                    worst = worst.max(nearest);
-                }
-            }
-            offset += n;
-        }
+        worst = worst.max(worst_corner(mesh, b, boxes, &[1001, 2001]));
         let flap = &case.model.control_surfaces[0];
         assert_eq!(flap.name, "flap");
         assert_eq!(flap.hinge_chord_fraction, 0.75);
@@ -430,6 +442,12 @@ fn max_difference(a: &Value, b: &Value, path: &str) -> (f64, f64) {
 #[test]
 fn bundled_scenarios_round_trip_through_bulk_data() {
     let dir = temp_dir("nastran_import", "round_trip");
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let python = tool_or_skip(
+        "DOUBLET_NASTRAN_PYTHON",
+        "nastran_import (pyNastran reading the round-trip decks)",
+        "a python with pyNastran: tests/python/requirements-nastran.txt",
+    );
     for name in ["paper_fig10_flap_m06", "paper_fig12_oscillating_flap"] {
         let original =
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"));
@@ -444,6 +462,29 @@ fn bundled_scenarios_round_trip_through_bulk_data() {
         for format in ["small", "large", "free"] {
             let deck = dir.join(format!("{name}_{format}.bdf"));
             std::fs::write(&deck, scenario_as_deck(&table, format)).unwrap();
+            // pyNastran reads the deck to the original mesh (not the large-field one: 1.4.1
+            // misreads its MKAERO1, tests/python/nastran_decks.py).
+            if let Some(python) = &python
+                && format != "large"
+            {
+                let json = dir.join(format!("{name}_{format}.json"));
+                run_checked(
+                    Command::new(python)
+                        .arg(manifest.join("tests/python/nastran_box_corners.py"))
+                        .arg(&deck)
+                        .arg(&json),
+                    "nastran_box_corners.py",
+                    "nastran_box_corners:",
+                );
+                let read = read_json(&json);
+                let mesh = &doublet::input::load(&original).unwrap().model.mesh;
+                let b = table["reference"]["semichord"].as_float().unwrap();
+                let worst = worst_corner(mesh, b, read["boxes"].as_object().unwrap(), &[1001]);
+                println!(
+                    "nastran_import: {name} {format}: pyNastran's boxes vs the scenario's elements {worst:e}"
+                );
+                assert!(worst <= 1e-12 * 4.0, "{name} {format}: {worst:e}");
+            }
             let out = dir.join(format!("{name}_{format}.toml"));
             let printed = doublet_ok([
                 OsStr::new("import"),
@@ -607,9 +648,48 @@ fn punch_file_modes_import_to_the_csv_they_came_from() {
         deck += &format!("GRID,{id},,{x:?},{y:?},0.0,{cd}\n");
     }
     let deck_path = dir.join("wing.bdf");
-    std::fs::write(&deck_path, deck + "ENDDATA\n").unwrap();
+    std::fs::write(&deck_path, deck.clone() + "ENDDATA\n").unwrap();
     let punch_path = dir.join("wing.pch");
     std::fs::write(&punch_path, punch).unwrap();
+    // METHOD KE: doublet has no k-method; p-k and eigen over U = ω b / k (b = 1) for the
+    // modes' ω and the RFREQ k, with a note.
+    let ke = Deck::parse(
+        &deck.replace(
+            "FLUTTER,30,PK,1,2,3",
+            "FLUTTER,30,KE,1,2,4\nFLFACT,4,0.05,0.1,0.4",
+        ),
+        &dir.join("ke.bdf"),
+    )
+    .unwrap();
+    let imported = import(
+        &ke,
+        &Options {
+            modes: Some(punch_path.clone()),
+            ..options("ke")
+        },
+    )
+    .unwrap();
+    assert!(
+        imported
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("METHOD KE: doublet has no k-method")),
+        "{:?}",
+        imported.warnings
+    );
+    std::fs::write(dir.join("ke_modes.csv"), imported.modes_csv.unwrap()).unwrap();
+    let case = doublet::input::parse(&imported.scenario, &dir.join("ke.toml")).unwrap();
+    let airspeeds = &case.flutter.as_ref().unwrap().airspeeds;
+    let (w1, w2) = (lambdas[0].sqrt(), lambdas[1].sqrt());
+    assert_eq!(airspeeds.len(), 41);
+    assert!(
+        (airspeeds[0] - w1 / 0.4).abs() < 1e-12 * airspeeds[0],
+        "{airspeeds:?}"
+    );
+    assert!(
+        (airspeeds[40] - w2 / 0.05).abs() < 1e-9 * airspeeds[40],
+        "{airspeeds:?}"
+    );
     let out = dir.join("wing.toml");
     doublet_ok([
         OsStr::new("import"),
@@ -677,7 +757,8 @@ fn punch_file_modes_import_to_the_csv_they_came_from() {
     ) else {
         return;
     };
-    let tools = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tools");
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let tools = manifest.join("tools");
     let from_tool = dir.join("tool.pch");
     let ids: Vec<i64> = vectors[0].iter().map(|g| g.0).collect();
     let values: Vec<Vec<[f64; 6]>> = vectors
@@ -709,6 +790,51 @@ fn punch_file_modes_import_to_the_csv_they_came_from() {
         b,
         "the op2 tool's punch imports to the same modes"
     );
+    // An OP2 of the same modes written by pyNastran (single precision, as Nastran writes
+    // them), through tools/op2_modes.py and the import: the CSV to float32's 6e-8 plus the
+    // punch's 7 digits (5e-7), relative to the largest value.
+    let spec = serde_json::json!({"grids": ids, "eigenvalues": lambdas, "vectors": values});
+    std::fs::write(dir.join("modes.json"), spec.to_string()).unwrap();
+    let op2 = dir.join("wing.op2");
+    run_checked(
+        Command::new(&python)
+            .arg(manifest.join("tests/python/nastran_op2.py"))
+            .arg(dir.join("modes.json"))
+            .arg(&op2),
+        "nastran_op2.py",
+        "nastran_op2: wrote 2 modes at 15 grids",
+    );
+    let op2_punch = dir.join("op2.pch");
+    run_checked(
+        Command::new(&python)
+            .arg(tools.join("op2_modes.py"))
+            .arg(&op2)
+            .arg("--out")
+            .arg(&op2_punch),
+        "op2_modes.py",
+        "op2_modes: wrote 2 modes at 15 grids",
+    );
+    let out3 = dir.join("op2").join("wing.toml");
+    doublet_ok([
+        OsStr::new("import"),
+        OsStr::new("nastran"),
+        deck_path.as_os_str(),
+        OsStr::new("--modes"),
+        op2_punch.as_os_str(),
+        OsStr::new("--out"),
+        out3.as_os_str(),
+    ]);
+    let from_op2 = csv_rows(&std::fs::read_to_string(dir.join("op2/wing_modes.csv")).unwrap());
+    let mut worst: f64 = 0.0;
+    for (ra, rb) in from_op2.iter().zip(&b) {
+        for (x, y) in ra.iter().zip(rb) {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    println!(
+        "nastran_import: OP2 -> op2_modes.py -> CSV max difference {worst:e} (values up to 0.3)"
+    );
+    assert!(worst <= 6e-7 * 0.3, "{worst:e}");
 }
 
 // ---- Bad decks -------------------------------------------------------------------------------
