@@ -43,10 +43,10 @@ pub struct Imported {
 }
 
 /// The cards the import reads.
-const READ: [&str; 25] = [
+const READ: [&str; 26] = [
     "AERO", "AEROS", "CAERO1", "PAERO1", "AEFACT", "AESURF", "AELIST", "MKAERO1", "MKAERO2",
     "FLFACT", "FLUTTER", "GRID", "SET1", "SPLINE1", "SPLINE2", "CORD2R", "CORD2C", "CORD2S",
-    "GUST", "TABRND1", "CAERO2", "PAERO2", "EIGRL", "EIGR", "SET2",
+    "GUST", "TABRND1", "CAERO2", "PAERO2", "EIGRL", "EIGR", "SET2", "GRDSET",
 ];
 
 /// Nastran entries doublet does not need (structure, loads, solution control, static
@@ -58,14 +58,13 @@ const SKIPPED: &[&str] = &[
     "CPENTA", "CQUAD4", "CQUAD8", "CQUADR", "CROD", "CSET", "CSET1", "CSHEAR", "CSSCHD", "CTETRA",
     "CTRIA3", "CTRIA6", "CTRIAR", "CTUBE", "CVISC", "CWELD", "DAREA", "DELAY", "DESVAR", "DIVERG",
     "DLOAD", "DMI", "DMIG", "DPHASE", "DRESP1", "DRESP2", "DTI", "EPOINT", "FORCE", "FREQ",
-    "FREQ1", "FREQ2", "GRAV", "GRDSET", "LOAD", "MAT1", "MAT2", "MAT8", "MAT9", "MOMENT",
-    "MONPNT1", "MPC", "NLPARM", "OMIT", "OMIT1", "PARAM", "PBAR", "PBARL", "PBEAM", "PBEAML",
-    "PBUSH", "PCOMP", "PCOMPG", "PDAMP", "PELAS", "PLOAD", "PLOAD2", "PLOAD4", "PLOTEL", "PMASS",
-    "PROD", "PSHEAR", "PSHELL", "PSOLID", "PTUBE", "PVISC", "QSET", "QSET1", "RBAR", "RBE1",
-    "RBE2", "RBE3", "RLOAD1", "RLOAD2", "RSPLINE", "SPC", "SPC1", "SPCADD", "SPOINT", "SUPORT",
-    "SUPORT1", "TABDMP1", "TABLED1", "TABLED2", "TABLED3", "TABLED4", "TLOAD1", "TLOAD2", "TRIM",
-    "TSTEP", "UXVEC", "MPCADD", "DCONSTR", "DVPREL1", "DVPREL2", "TEMP", "TEMPD", "EIGC", "EIGB",
-    "ENDDATA",
+    "FREQ1", "FREQ2", "GRAV", "LOAD", "MAT1", "MAT2", "MAT8", "MAT9", "MOMENT", "MONPNT1", "MPC",
+    "NLPARM", "OMIT", "OMIT1", "PARAM", "PBAR", "PBARL", "PBEAM", "PBEAML", "PBUSH", "PCOMP",
+    "PCOMPG", "PDAMP", "PELAS", "PLOAD", "PLOAD2", "PLOAD4", "PLOTEL", "PMASS", "PROD", "PSHEAR",
+    "PSHELL", "PSOLID", "PTUBE", "PVISC", "QSET", "QSET1", "RBAR", "RBE1", "RBE2", "RBE3",
+    "RLOAD1", "RLOAD2", "RSPLINE", "SPC", "SPC1", "SPCADD", "SPOINT", "SUPORT", "SUPORT1",
+    "TABDMP1", "TABLED1", "TABLED2", "TABLED3", "TABLED4", "TLOAD1", "TLOAD2", "TRIM", "TSTEP",
+    "UXVEC", "MPCADD", "DCONSTR", "DVPREL1", "DVPREL2", "TEMP", "TEMPD", "EIGC", "EIGB", "ENDDATA",
 ];
 
 /// Reads the deck's cards (and `options.modes`) into a scenario.
@@ -755,7 +754,7 @@ impl Writer<'_> {
         self.key(
             "density",
             &num(f.densities[0]),
-            "DENS (FLFACT) x AERO RHOREF",
+            &format!("DENS: {} x AERO RHOREF", f.sources[0]),
         );
         self.line("");
         self.line("[flutter]");

@@ -1,6 +1,7 @@
 //! Which structural points move which boxes (MSC Nastran Quick Reference Guide):
 //!
-//! - GRID: ID CP X1 X2 X3 CD PS SEG: the point in system CP, its displacements in system CD.
+//! - GRID: ID CP X1 X2 X3 CD PS SEG: the point in system CP, its displacements in system CD
+//!   (blank CP, CD: those of GRDSET, else 0).
 //! - SET1: SID G1 G2 ... (`G1 THRU G2` ranges).
 //! - SPLINE1: EID CAERO BOX1 BOX2 SETG DZ METH USAGE: the infinite plate spline (Harder &
 //!   Desmarais), doublet's own (`src/structure/spline.rs`), from the grids of SET1 SETG to the
@@ -42,10 +43,16 @@ pub struct Splines {
 /// Every GRID of the deck by id.
 pub fn grids(deck: &Deck, frames: &Frames) -> Result<HashMap<i64, Grid>, DeckError> {
     let mut out: HashMap<i64, Grid> = HashMap::new();
+    // GRDSET: CP (field 3) and CD (field 7) for GRIDs that leave them blank (QRG GRDSET).
+    let (mut cp0, mut cd0) = (0, 0);
+    if let Some(g) = deck.cards("GRDSET").next() {
+        cp0 = g.int_or(1, "CP", 0)?;
+        cd0 = g.int_or(5, "CD", 0)?;
+    }
     for card in deck.cards("GRID") {
         let id = card.int(0, "ID")?;
-        let cp = card.int_or(1, "CP", 0)?;
-        let cd = card.int_or(5, "CD", 0)?;
+        let cp = card.int_or(1, "CP", cp0)?;
+        let cd = card.int_or(5, "CD", cd0)?;
         let p = [
             card.real_or(2, "X1", 0.0)?,
             card.real_or(3, "X2", 0.0)?,

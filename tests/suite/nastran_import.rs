@@ -987,3 +987,59 @@ fn gusts_units_and_names() {
         );
     }
 }
+
+/// examples/nastran: the deck and punch file import and flutter as its README says, and
+/// make_wing.py remakes them byte for byte.
+#[test]
+fn the_example_deck_imports_and_flutters() {
+    let example = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/nastran");
+    let dir = temp_dir("nastran_import", "example");
+    let out = dir.join("wing.toml");
+    doublet_ok([
+        OsStr::new("import"),
+        OsStr::new("nastran"),
+        example.join("wing.bdf").as_os_str(),
+        OsStr::new("--modes"),
+        example.join("wing.pch").as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    let f: Value = serde_json::from_str(&doublet_ok([
+        OsStr::new("flutter"),
+        out.as_os_str(),
+        OsStr::new("--json"),
+        OsStr::new("--no-files"),
+    ]))
+    .unwrap();
+    let (u, w) = (
+        f["flutter_speed"].as_f64().unwrap(),
+        f["flutter_frequency"].as_f64().unwrap(),
+    );
+    // The README's numbers (to their printed digits).
+    assert!(
+        (u - 191.4).abs() < 0.05 && (w - 72.48).abs() < 0.005,
+        "{u} m/s, {w} rad/s"
+    );
+    let Some(python) = tool_or_skip(
+        "DOUBLET_NASTRAN_PYTHON",
+        "nastran_import (examples/nastran/make_wing.py)",
+        "a python (the nastran venv's)",
+    ) else {
+        return;
+    };
+    let made = dir.join("made");
+    run_checked(
+        Command::new(&python)
+            .arg(example.join("make_wing.py"))
+            .arg(&made),
+        "make_wing.py",
+        "make_wing: wrote",
+    );
+    for file in ["wing.bdf", "wing_grids.bdf", "wing.pch"] {
+        assert_eq!(
+            std::fs::read_to_string(made.join(file)).unwrap(),
+            std::fs::read_to_string(example.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+}
