@@ -3,7 +3,8 @@
 //! - MKAERO1: up to 8 Mach numbers, then (continuation) up to 8 reduced frequencies; every
 //!   pair is computed. MKAERO2: pairs M1 K1 M2 K2 ... doublet solves one Mach number per
 //!   scenario: the flutter Mach, or the first subsonic one, or the one asked for.
-//! - FLUTTER: SID METHOD DENS MACH RFREQ IMETH NVALUE EPS. DENS, MACH and RFREQ (velocities
+//! - FLUTTER: SID METHOD DENS MACH RFREQ IMETH NVALUE EPS (the one case control FMETHOD
+//!   names, else the first). DENS, MACH and RFREQ (velocities
 //!   for PK/PKNL, reduced frequencies for K/KE) name FLFACTs; densities are ratios to AERO
 //!   RHOREF. FLFACT: SID F1 F2 ..., or SID F1 THRU FNF NF FMID (NF values from F1 to FNF,
 //!   spaced by FMID as the QRG's formula).
@@ -71,6 +72,12 @@ pub fn frequencies(
         }
     }
     for card in deck.cards("MKAERO2") {
+        if card.fields.len() % 2 == 1 && !card.text(card.fields.len() - 1).is_empty() {
+            return Err(card.field_error(
+                card.fields.len() - 1,
+                "a Mach number without its reduced frequency (MKAERO2 holds pairs M K)".into(),
+            ));
+        }
         let n = card.fields.len() / 2;
         for i in 0..n {
             if card.text(2 * i).is_empty() && card.text(2 * i + 1).is_empty() {
@@ -222,17 +229,33 @@ pub fn flfact(
     Ok(values)
 }
 
-/// The first FLUTTER entry, its FLFACTs read (a warning names the others).
+/// The FLUTTER entry the case control's `FMETHOD = SID` selects, else the first; its FLFACTs
+/// read (a warning names the others).
 pub fn flutter(
     deck: &Deck,
     rho_ref: f64,
     warnings: &mut Vec<Warning>,
 ) -> Result<Option<Flutter>, DeckError> {
-    let mut cards = deck.cards("FLUTTER");
-    let Some(card) = cards.next() else {
+    let Some(first) = deck.cards("FLUTTER").next() else {
         return Ok(None);
     };
-    for other in cards {
+    let card = match deck.case_control("FMETHOD") {
+        Some((sid, at)) => {
+            let fail = |message: String| DeckError {
+                location: at.clone(),
+                card: "FMETHOD".into(),
+                message,
+            };
+            let sid: i64 = sid
+                .parse()
+                .map_err(|_| fail(format!("`{sid}` is not a FLUTTER SID (an integer)")))?;
+            deck.cards("FLUTTER")
+                .find(|c| c.int(0, "SID").ok() == Some(sid))
+                .ok_or_else(|| fail(format!("FLUTTER {sid} is not in the bulk data")))?
+        }
+        None => first,
+    };
+    for other in deck.cards("FLUTTER").filter(|c| !std::ptr::eq(*c, card)) {
         warnings.push(Warning::on(
             other,
             format!(
@@ -335,6 +358,21 @@ mod tests {
             e.contains("f.bdf:3: FLUTTER: field 6 (RFREQ: FLFACT 7 is not in the deck)"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn fmethod_selects_the_flutter_entry() {
+        let text = "SOL 145\nCEND\nFMETHOD = 31\nBEGIN BULK\nFLFACT,1,1.\nFLFACT,2,.5\n\
+                    FLFACT,3,10.,20.\nFLUTTER,30,PK,1,2,3\nFLUTTER,31,PKNL,1,2,3\n";
+        let deck = Deck::parse(text, Path::new("f.bdf")).unwrap();
+        let mut w = Vec::new();
+        let f = flutter(&deck, 1.2, &mut w).unwrap().unwrap();
+        assert_eq!(f.method, "PKNL");
+        assert_eq!(f.densities, [1.2]);
+        assert!(w[0].to_string().contains("FLUTTER 31"), "{w:?}");
+        let deck = Deck::parse(&text.replace("31\nBEGIN", "7\nBEGIN"), Path::new("f.bdf")).unwrap();
+        let e = flutter(&deck, 1.2, &mut w).unwrap_err().to_string();
+        assert_eq!(e, "f.bdf:3: FMETHOD: FLUTTER 7 is not in the bulk data");
     }
 
     #[test]

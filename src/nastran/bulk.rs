@@ -67,6 +67,9 @@ pub struct Deck {
     pub cards: Vec<Card>,
     /// `SOL` of the executive control, as written (e.g. "145"), when there is one.
     pub solution: Option<String>,
+    /// The executive and case control lines before `BEGIN BULK` (comments stripped,
+    /// trimmed), with their locations: [`Deck::case_control`] reads them.
+    pub control: Vec<(String, Location)>,
 }
 
 /// INCLUDE files may nest this deep (a cycle is caught before).
@@ -92,6 +95,15 @@ impl Deck {
         reader.stack.push(canonical(path));
         reader.text(text, path)?;
         Ok(reader.deck)
+    }
+
+    /// The value of the first case control line `KEY = value` (e.g. `FMETHOD = 30`), key
+    /// case-insensitive, with where it is.
+    pub fn case_control(&self, key: &str) -> Option<(&str, &Location)> {
+        self.control.iter().find_map(|(line, at)| {
+            let (k, v) = line.split_once('=')?;
+            k.trim().eq_ignore_ascii_case(key).then(|| (v.trim(), at))
+        })
     }
 
     /// The cards named `name`.
@@ -159,6 +171,8 @@ impl Reader {
                     .or(line.trim().strip_prefix("sol "))
                 {
                     self.deck.solution = Some(sol.trim().to_string());
+                } else {
+                    self.deck.control.push((line.trim().to_string(), location));
                 }
                 continue;
             }
@@ -503,6 +517,8 @@ mod tests {
              AEFACT  10      0.0     0.5     1.0     $ trailing\nENDDATA\nGRID    1\n",
         );
         assert_eq!(d.solution.as_deref(), Some("145"));
+        let (title, at) = d.case_control("title").unwrap();
+        assert_eq!((title, at.line), ("wing", 3));
         assert_eq!(d.cards.len(), 1);
         assert_eq!(d.cards[0].fields, ["10", "0.0", "0.5", "1.0"]);
         assert_eq!(d.cards[0].location.line, 6);

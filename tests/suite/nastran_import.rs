@@ -1043,3 +1043,57 @@ fn the_example_deck_imports_and_flutters() {
         );
     }
 }
+
+/// Every field of a deck of each card replaced by junk: a named error or a scenario, never a
+/// panic (and the scenario, when there is one, loads or is refused by the parser).
+#[test]
+fn junk_in_any_field_never_panics() {
+    let base: Vec<&str> = vec![
+        "AERO,0,,2.0,1.225,1",
+        "AEROS,0,9,2.0,8.0,16.0,1",
+        "CORD2R,9,0,1.,0.,0.,1.,0.,1.",
+        ",2.,0.,0.",
+        "PAERO1,1",
+        "CAERO1,1001,1,0,4,,,11,1",
+        ",0.0,0.0,0.0,2.0,0.5,4.0,0.0,1.5",
+        "AEFACT,11,0.0,0.5,0.75,1.0",
+        "AESURF,1,FLAP,0,600",
+        "AELIST,600,1006,1009",
+        "GRID,1,,0.,0.,0.",
+        "SET1,100,1,2,3",
+        "SPLINE1,501,1001,1001,1012,100",
+        "MKAERO1,0.3,0.5",
+        ",0.1,0.5",
+        "MKAERO2,0.3,0.2",
+        "FLFACT,1,1.0",
+        "FLFACT,3,10.,THRU,100.,10",
+        "FLUTTER,30,PK,1,1,3",
+        "GUST,1,2,0.01,0.0,100.",
+    ];
+    let text = base.join("\n") + "\n";
+    let good = import_text(&text, "j.bdf").unwrap_or_else(|e| panic!("{e}"));
+    doublet::input::parse(&good.scenario, Path::new("j.toml"))
+        .unwrap_or_else(|e| panic!("{e}\n{}", good.scenario));
+    let junk = [
+        "", "x", "-1", "0", "1.+400", "1e300", "-1e300", "THRU", "1.5", "9999999", "-0.0",
+    ];
+    let mut tried = 0;
+    for (l, line) in base.iter().enumerate() {
+        let fields: Vec<&str> = line.split(',').collect();
+        for f in 1..fields.len() {
+            for j in junk {
+                let mut changed = fields.clone();
+                changed[f] = j;
+                let mut lines = base.clone();
+                let joined = changed.join(",");
+                lines[l] = &joined;
+                let deck = lines.join("\n") + "\n";
+                tried += 1;
+                if let Ok(i) = import_text(&deck, "j.bdf") {
+                    let _ = doublet::input::parse(&i.scenario, Path::new("j.toml"));
+                }
+            }
+        }
+    }
+    assert!(tried > 500, "{tried}");
+}
