@@ -456,6 +456,23 @@ pub fn panels(
             ),
         });
     }
+    // doublet's element limit (the dense AIC), images included, before the meshing.
+    let images = 1 + usize::from(reference.symmetry != Symmetry::None);
+    let mut count = 0;
+    for p in &panels {
+        count += p.span.count() * p.chord.count() * images;
+        if count > crate::input::MAX_ELEMENTS {
+            return Err(DeckError {
+                location: p_location(deck, p.eid),
+                card: "CAERO1".into(),
+                message: format!(
+                    "{count} boxes up to {} (images included): doublet solves at most {}",
+                    p.card,
+                    crate::input::MAX_ELEMENTS
+                ),
+            });
+        }
+    }
     overlap(deck, &panels, reference)?;
     Ok(panels)
 }

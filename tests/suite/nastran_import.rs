@@ -14,7 +14,11 @@
 //!   format, so nothing is lost in the file) imports to that CSV to 1e-12, through grids whose
 //!   displacement system CD is turned 90 deg; the scenario runs `doublet flutter` with the
 //!   deck's FLUTTER velocities and in-vacuo frequencies √λ.
-//! - Bad decks: named errors (file, line, card, what is wrong).
+//! - An OP2 of the same modes written by pyNastran's OP2 writer goes through
+//!   `tools/op2_modes.py` to the same CSV; FLUTTER KE becomes p-k over U = ω b / k.
+//! - Bad decks: named errors (file, line, card, what is wrong); junk in any field of a
+//!   20-card deck never panics; a scenario the parser refuses writes nothing.
+//! - `examples/nastran` imports and flutters as its README says.
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
@@ -906,6 +910,10 @@ fn bad_decks_are_named_errors() {
             "g.bdf:1: AERO: the deck has no AERO or AEROS card",
         ),
         (
+            GOOD.replace("CAERO1,1001,1,0,4,2", "CAERO1,1001,1,0,5000,2"),
+            "g.bdf:3: CAERO1: 20000 boxes up to CAERO1 1001 (g.bdf:3) (images included): doublet solves at most 10000",
+        ),
+        (
             format!("{GOOD}CAERO4,3001,1\n"),
             "g.bdf:7: CAERO4: CAERO4 is not a doublet-lattice panel",
         ),
@@ -1096,4 +1104,48 @@ fn junk_in_any_field_never_panics() {
         }
     }
     assert!(tried > 500, "{tried}");
+}
+
+/// A deck whose scenario the parser refuses (here a unit system it does not know) writes
+/// nothing: the scenario is loaded from a scratch folder first.
+#[test]
+fn a_scenario_that_does_not_load_writes_nothing() {
+    let dir = temp_dir("nastran_import", "nothing");
+    let deck = dir.join("g.bdf");
+    std::fs::write(&deck, GOOD).unwrap();
+    let out = dir.join("out").join("g.toml");
+    let run = Command::new(env!("CARGO_BIN_EXE_doublet"))
+        .args(["import", "nastran"])
+        .arg(&deck)
+        .arg("--out")
+        .arg(&out)
+        .args(["--units", "furlongs"])
+        .output()
+        .unwrap();
+    assert!(!run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("the imported scenario does not load")
+            && stderr.contains("reference.units"),
+        "{stderr}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.join("out")).unwrap().collect();
+    assert!(left.is_empty(), "{left:?}");
+    // Without --out the scenario is printed, and --modes needs --out.
+    let printed = doublet_ok([
+        OsStr::new("import"),
+        OsStr::new("nastran"),
+        deck.as_os_str(),
+    ]);
+    assert!(
+        printed.contains("[[surface]]\nname = \"caero1_1001\""),
+        "{printed}"
+    );
+    let run = Command::new(env!("CARGO_BIN_EXE_doublet"))
+        .args(["import", "nastran"])
+        .arg(&deck)
+        .args(["--modes", "x.pch"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--modes needs --out"));
 }
