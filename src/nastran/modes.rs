@@ -51,7 +51,6 @@ pub fn parse_punch(
 ) -> Result<Vec<Mode>, DeckError> {
     let mut modes: Vec<Mode> = Vec::new();
     let mut block = Block::Other;
-    let mut subcase: Option<String> = None;
     let mut first_subcase: Option<String> = None;
     let mut skipped_subcases: Vec<String> = Vec::new();
     let mut keep = true;
@@ -103,7 +102,6 @@ pub fn parse_punch(
                 if !keep && !skipped_subcases.contains(&id) {
                     skipped_subcases.push(id.clone());
                 }
-                subcase = Some(id);
             } else if upper.starts_with("EIGENVALUE") && block == Block::Eigenvector {
                 // "$EIGENVALUE =  1.2345E+03  MODE =     1"
                 let (value_part, mode_part) = match upper.find("MODE") {
@@ -146,7 +144,6 @@ pub fn parse_punch(
                     });
                 }
             }
-            let _ = &subcase;
             continue;
         }
         if block != Block::Eigenvector || !keep {
@@ -279,6 +276,10 @@ $EIGENVALUE =  3.9478418E+03  MODE =     1                                     5
             e.starts_with("w.pch:6: $EIGENVECTOR: `1.5x0000E-01` is not a number"),
             "{e}"
         );
+        // Zero-padded ids, as some Nastran versions write them.
+        let padded = PUNCH.replace("         1       G", "  00000001       G");
+        let modes = parse_punch(&padded, Path::new("w.pch"), &mut Vec::new()).unwrap();
+        assert_eq!(modes[0].grids[0].0, 1);
         let e = parse_punch("$TITLE = X\n", Path::new("w.pch"), &mut Vec::new()).unwrap_err();
         assert!(e.message.contains("not a punch file"), "{e}");
     }
