@@ -85,17 +85,29 @@ pub fn nastran(a: Args) -> anyhow::Result<()> {
     // Loaded from a scratch folder first, so that a scenario that does not load leaves nothing.
     let scratch = dir.join(format!(".doublet-import-{}", std::process::id()));
     let check = (|| -> anyhow::Result<()> {
-        std::fs::create_dir_all(&scratch)?;
         let name = out.file_name().context("--out names no file")?;
+        let write = |path: PathBuf, text: &str| {
+            std::fs::write(&path, text)
+                .with_context(|| format!("cannot write the scratch copy {}", path.display()))
+        };
+        std::fs::create_dir_all(&scratch)
+            .with_context(|| format!("cannot create {}", scratch.display()))?;
         if let Some(csv) = &imported.modes_csv {
-            std::fs::write(scratch.join(&options.modes_file), csv)?;
+            write(scratch.join(&options.modes_file), csv)?;
         }
-        std::fs::write(scratch.join(name), &imported.scenario)?;
-        input::load(&scratch.join(name))?;
+        write(scratch.join(name), &imported.scenario)?;
+        // Its messages name the file as it will be written.
+        input::load(&scratch.join(name)).map_err(|e| {
+            let message = e.to_string().replace(
+                &scratch.join(name).display().to_string(),
+                &out.display().to_string(),
+            );
+            anyhow::anyhow!("the imported scenario does not load: {message}")
+        })?;
         Ok(())
     })();
     let _ = std::fs::remove_dir_all(&scratch);
-    check.context("the imported scenario does not load")?;
+    check?;
     if let Some(csv) = &imported.modes_csv {
         write_atomic(&csv_path, csv.as_bytes())?;
         println!("wrote {}", csv_path.display());

@@ -1125,8 +1125,10 @@ fn a_scenario_that_does_not_load_writes_nothing() {
     assert!(!run.status.success());
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
-        stderr.contains("the imported scenario does not load")
-            && stderr.contains("reference.units"),
+        stderr.contains(&format!(
+            "the imported scenario does not load: {}: `reference.units`",
+            out.display()
+        )),
         "{stderr}"
     );
     let left: Vec<_> = std::fs::read_dir(dir.join("out")).unwrap().collect();
