@@ -67,6 +67,9 @@ pub struct Deck {
     pub cards: Vec<Card>,
     /// `SOL` of the executive control, as written (e.g. "145"), when there is one.
     pub solution: Option<String>,
+    /// The executive and case control lines before `BEGIN BULK` (comments stripped,
+    /// trimmed), with their locations: [`Deck::case_control`] reads them.
+    pub control: Vec<(String, Location)>,
 }
 
 /// INCLUDE files may nest this deep (a cycle is caught before).
@@ -92,6 +95,15 @@ impl Deck {
         reader.stack.push(canonical(path));
         reader.text(text, path)?;
         Ok(reader.deck)
+    }
+
+    /// The value of the first case control line `KEY = value` (e.g. `FMETHOD = 30`), key
+    /// case-insensitive, with where it is.
+    pub fn case_control(&self, key: &str) -> Option<(&str, &Location)> {
+        self.control.iter().find_map(|(line, at)| {
+            let (k, v) = line.split_once('=')?;
+            k.trim().eq_ignore_ascii_case(key).then(|| (v.trim(), at))
+        })
     }
 
     /// The cards named `name`.
@@ -159,6 +171,8 @@ impl Reader {
                     .or(line.trim().strip_prefix("sol "))
                 {
                     self.deck.solution = Some(sol.trim().to_string());
+                } else {
+                    self.deck.control.push((line.trim().to_string(), location));
                 }
                 continue;
             }
@@ -336,12 +350,63 @@ pub fn parse_real(field: &str) -> Option<f64> {
 }
 
 impl Card {
-    fn error(&self, field: usize, message: String) -> DeckError {
+    /// An error about data field `i` (0 = the field after the name; named by its Nastran
+    /// field number, the name being field 1).
+    pub fn field_error(&self, i: usize, message: String) -> DeckError {
+        self.error(format!("field {} ({message})", i + 2))
+    }
+
+    /// An error about the card as a whole.
+    pub fn error(&self, message: String) -> DeckError {
         DeckError {
             location: self.location.clone(),
             card: self.name.clone(),
-            message: format!("field {} ({message})", field + 2),
+            message,
         }
+    }
+
+    /// The card and where it is, for messages: "CAERO1 1001 (wing.bdf:12)".
+    pub fn describe(&self) -> String {
+        format!("{} {} ({})", self.name, self.text(0), self.location)
+    }
+
+    /// Data field `i` as an integer, or `default` when blank.
+    pub fn int_or(&self, i: usize, what: &str, default: i64) -> Result<i64, DeckError> {
+        if self.text(i).is_empty() {
+            return Ok(default);
+        }
+        self.int(i, what)
+    }
+
+    /// The integers from field `from` on, blanks skipped, `A THRU B` expanded (SET1, AELIST).
+    pub fn int_list(&self, from: usize, what: &str) -> Result<Vec<i64>, DeckError> {
+        let mut out = Vec::new();
+        let mut i = from;
+        while i < self.fields.len() {
+            let t = self.text(i);
+            if t.is_empty() {
+                i += 1;
+                continue;
+            }
+            if t.eq_ignore_ascii_case("THRU") {
+                let Some(&start) = out.last() else {
+                    return Err(self.field_error(i, format!("{what}: THRU with no first id")));
+                };
+                let end = self.int(i + 1, what)?;
+                if end < start || end - start > 10_000_000 {
+                    return Err(self.field_error(
+                        i + 1,
+                        format!("{what}: {start} THRU {end} must run upwards"),
+                    ));
+                }
+                out.extend(start + 1..=end);
+                i += 2;
+                continue;
+            }
+            out.push(self.int(i, what)?);
+            i += 1;
+        }
+        Ok(out)
     }
 
     /// Data field `i` (0 = the field after the name), "" when absent.
@@ -353,7 +418,7 @@ impl Card {
     pub fn int(&self, i: usize, what: &str) -> Result<i64, DeckError> {
         let t = self.text(i);
         t.parse()
-            .map_err(|_| self.error(i, format!("{what}: expected an integer, got `{t}`")))
+            .map_err(|_| self.field_error(i, format!("{what}: expected an integer, got `{t}`")))
     }
 
     /// Data field `i` as a real, or `default` when blank.
@@ -367,8 +432,9 @@ impl Card {
     /// Data field `i` as a real.
     pub fn real(&self, i: usize, what: &str) -> Result<f64, DeckError> {
         let t = self.text(i);
-        parse_real(t)
-            .ok_or_else(|| self.error(i, format!("{what}: expected a real number, got `{t}`")))
+        parse_real(t).ok_or_else(|| {
+            self.field_error(i, format!("{what}: expected a real number, got `{t}`"))
+        })
     }
 }
 
@@ -451,6 +517,8 @@ mod tests {
              AEFACT  10      0.0     0.5     1.0     $ trailing\nENDDATA\nGRID    1\n",
         );
         assert_eq!(d.solution.as_deref(), Some("145"));
+        let (title, at) = d.case_control("title").unwrap();
+        assert_eq!((title, at.line), ("wing", 3));
         assert_eq!(d.cards.len(), 1);
         assert_eq!(d.cards[0].fields, ["10", "0.0", "0.5", "1.0"]);
         assert_eq!(d.cards[0].location.line, 6);
