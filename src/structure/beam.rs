@@ -290,14 +290,20 @@ fn hermite_linear_product(l: f64) -> [[f64; 2]; 4] {
 }
 
 impl BeamModes {
-    /// Bending w, dw/ds and twist θ, dθ/ds of mode `j` at station s (clamped to [0, L]).
-    pub fn at_station(&self, j: usize, s: f64) -> [f64; 4] {
+    /// The element holding station s (clamped to [0, L]): its length l, the local ξ = s/l
+    /// within it, and mode `j`'s nodal [w, w', θ] at its two ends.
+    fn element_at(&self, j: usize, s: f64) -> (f64, f64, [f64; 3], [f64; 3]) {
         let n = self.beam.n_elements;
         let l = self.beam.length() / n as f64;
         let s = s.clamp(0.0, self.beam.length());
         let el = ((s / l).floor() as usize).min(n - 1);
         let xi = (s / l - el as f64).clamp(0.0, 1.0);
-        let (a, b) = (self.shapes[j][el], self.shapes[j][el + 1]);
+        (l, xi, self.shapes[j][el], self.shapes[j][el + 1])
+    }
+
+    /// Bending w, dw/ds and twist θ, dθ/ds of mode `j` at station s (clamped to [0, L]).
+    pub fn at_station(&self, j: usize, s: f64) -> [f64; 4] {
+        let (l, xi, a, b) = self.element_at(j, s);
         // Hermite cubics on ξ (Przemieniecki 1968, ch. 5) and their s-derivatives.
         let n1 = 1.0 - 3.0 * xi * xi + 2.0 * xi.powi(3);
         let n2 = l * (xi - 2.0 * xi * xi + xi.powi(3));
@@ -317,12 +323,7 @@ impl BeamModes {
     /// element (the Hermite cubics' second derivatives), so EI w'' is the mode-displacement
     /// bending moment.
     pub fn curvature(&self, j: usize, s: f64) -> f64 {
-        let n = self.beam.n_elements;
-        let l = self.beam.length() / n as f64;
-        let s = s.clamp(0.0, self.beam.length());
-        let el = ((s / l).floor() as usize).min(n - 1);
-        let xi = (s / l - el as f64).clamp(0.0, 1.0);
-        let (a, b) = (self.shapes[j][el], self.shapes[j][el + 1]);
+        let (l, xi, a, b) = self.element_at(j, s);
         let c1 = (-6.0 + 12.0 * xi) / (l * l);
         let c2 = (-4.0 + 6.0 * xi) / l;
         let c4 = (6.0 * xi - 2.0) / l;

@@ -294,6 +294,25 @@ fn modal_file_without_masses_gives_aerodynamic_station_loads() {
         "none: the structure gives no masses (a modal file without a `mass` column), so the \
          station loads are aerodynamic only"
     );
+    // Without a beam the torsion axis defaults to the quarter chord at the cut.
+    let mid = &summary["load_stations"]["stations"][1];
+    assert_eq!(mid["name"], "mid");
+    assert!(
+        (mid["axis_x"].as_f64().unwrap() - 0.25 * 1.8288).abs() < 1e-12,
+        "{mid}"
+    );
+    // The station outputs are fields of the logs' /loads topic (MCAP and Rerun alike).
+    let topics = doublet::log::channels::topic_fields(&r);
+    let loads = &topics.iter().find(|(t, _)| *t == "/loads").unwrap().1;
+    for q in ["shear", "bending", "torsion"] {
+        for station in ["root", "mid"] {
+            let field = format!("station_{station}_{q}");
+            assert!(
+                loads.iter().any(|f| f.field == field),
+                "{field} not on /loads"
+            );
+        }
+    }
 }
 
 /// § 5 against the mode-displacement method on the damped Goland wing under a ramped
