@@ -1,7 +1,8 @@
 //! Correlated loads of the load stations ([`crate::aero::station`]): for each station and
 //! each quantity (shear, bending, torsion), its largest and smallest value in a run with the
 //! time and the simultaneous values of the station's other two quantities, the "correlated
-//! loads" a loads engineer sizes with (Wright & Cooper, 2nd ed., ch. 20, "load envelopes").
+//! loads" a loads engineer sizes with (Wright & Cooper, 2nd ed., chapter "Aircraft internal
+//! loads": correlated loads and envelopes).
 
 use crate::aero::StationQuantity;
 use crate::aero::station::station_output_name;

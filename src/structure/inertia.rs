@@ -13,9 +13,12 @@
 //! torsion = -Σ_j q_j'' ∫ φ_j (x_a - x) dm
 //! ```
 //!
-//! (Wright & Cooper, *Introduction to Aircraft Aeroelasticity and Loads*, 2nd ed., ch. 16,
-//! "internal loads by force summation"), so each is a fixed row of weights on q''
-//! ([`StationInertia`]), which the state space subtracts from the aerodynamic load.
+//! (Wright & Cooper, *Introduction to Aircraft Aeroelasticity and Loads*, 2nd ed., chapter
+//! "Aircraft internal loads"), so each is a fixed row of weights on q''
+//! ([`StationInertia`]), which the state space subtracts from the aerodynamic load. From
+//! M q'' + C q' + K q = F the result is the structure's elastic and damping internal load:
+//! a mode-displacement comparison must count the modal damping's moment too
+//! (`tests/suite/load_stations.rs`).
 //!
 //! - Lumped masses ([`MassPoint`], the modal model's `mass` column): the sums run over the
 //!   points on or outboard of the cut that belong to the station's surface (each point
