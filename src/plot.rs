@@ -22,6 +22,65 @@ pub struct Figure<'a> {
     pub x_label: &'a str,
     pub y_label: &'a str,
     pub series: Vec<Series>,
+    /// Where the legend goes.
+    pub legend: Corner,
+}
+
+/// A corner of the plot area (for the legend).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Corner {
+    #[default]
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+}
+
+impl Corner {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+        }
+    }
+
+    /// The corner where a legend box (about half the plot's width and a third of its
+    /// height) covers the fewest of `points` (the first of equals, upper right first).
+    pub fn emptiest(points: &[(f64, f64)]) -> Corner {
+        let x = bounds(points.iter().map(|p| p.0));
+        let y = bounds(points.iter().map(|p| p.1));
+        let (w, h) = (0.5 * (x.1 - x.0), 0.35 * (y.1 - y.0));
+        let count = |right: bool, upper: bool| {
+            points
+                .iter()
+                .filter(|p| {
+                    let in_x = if right {
+                        p.0 >= x.1 - w
+                    } else {
+                        p.0 <= x.0 + w
+                    };
+                    let in_y = if upper {
+                        p.1 >= y.1 - h
+                    } else {
+                        p.1 <= y.0 + h
+                    };
+                    in_x && in_y
+                })
+                .count()
+        };
+        [
+            (Corner::UpperRight, count(true, true)),
+            (Corner::UpperLeft, count(false, true)),
+            (Corner::LowerRight, count(true, false)),
+            (Corner::LowerLeft, count(false, false)),
+        ]
+        .into_iter()
+        .min_by_key(|(_, n)| *n)
+        .map(|(c, _)| c)
+        .unwrap_or_default()
+    }
 }
 
 fn bounds(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
@@ -57,7 +116,7 @@ impl Figure<'_> {
                 .y_desc(self.y_label)
                 .draw()
                 .map_err(OutputError::encode)?;
-            draw_series(&mut chart, &self.series)?;
+            draw_series(&mut chart, &self.series, self.legend)?;
             root.present().map_err(OutputError::encode)?;
         }
         Ok(svg)
@@ -72,6 +131,7 @@ impl Figure<'_> {
 fn draw_series<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     series: &[Series],
+    legend: Corner,
 ) -> Result<(), OutputError>
 where
     DB: DrawingBackend + 'a,
@@ -115,7 +175,7 @@ where
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend.position())
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
@@ -198,7 +258,7 @@ impl LogFigure<'_> {
                         .y_desc(panel.y_label)
                         .draw()
                         .map_err(OutputError::encode)?;
-                    draw_series(&mut chart, &series)?;
+                    draw_series(&mut chart, &series, Corner::UpperRight)?;
                 } else {
                     let y = bounds(ys);
                     let mut chart = builder
@@ -210,7 +270,7 @@ impl LogFigure<'_> {
                         .y_desc(panel.y_label)
                         .draw()
                         .map_err(OutputError::encode)?;
-                    draw_series(&mut chart, &series)?;
+                    draw_series(&mut chart, &series, Corner::UpperRight)?;
                 }
             }
             root.present().map_err(OutputError::encode)?;
@@ -220,5 +280,26 @@ impl LogFigure<'_> {
 
     pub fn write(&self, path: &Path) -> Result<(), OutputError> {
         crate::files::write_atomic(path, self.render()?.as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Corner;
+
+    /// Points crowding the upper right and lower left leave the legend the upper left; with
+    /// every corner as full, the upper right.
+    #[test]
+    fn legend_goes_to_the_emptiest_corner() {
+        let crowded = [
+            (1.0, 1.0),
+            (0.9, 0.95),
+            (0.0, 0.0),
+            (0.1, 0.05),
+            (0.95, 0.1),
+        ];
+        assert_eq!(Corner::emptiest(&crowded), Corner::UpperLeft);
+        let square = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
+        assert_eq!(Corner::emptiest(&square), Corner::UpperRight);
     }
 }

@@ -14,7 +14,7 @@ use serde_json::{Map, Value, json};
 use crate::aero::FrequencyResult;
 use crate::files::{OutputError, write_atomic};
 use crate::pipeline::Case;
-use crate::plot::{Figure, Series};
+use crate::plot::{Corner, Figure, Series};
 
 fn pair(c: Complex64) -> [f64; 2] {
     [c.re, c.im]
@@ -202,6 +202,7 @@ fn spanwise_figure<'a>(name: &'a str, m: usize, results: &[FrequencyResult], b: 
         x_label: "y",
         y_label: "c_l",
         series,
+        legend: Corner::UpperRight,
     }
 }
 
@@ -256,6 +257,7 @@ fn chordwise_figure<'a>(
         x_label: "x/c (doublet points)",
         y_label: "Δp",
         series,
+        legend: Corner::UpperRight,
     }
 }
 
@@ -276,5 +278,6 @@ fn frequency_figure<'a>(name: &'a str, m: usize, results: &[FrequencyResult]) ->
         x_label: "reduced frequency k",
         y_label: "coefficient",
         series,
+        legend: Corner::UpperRight,
     }
 }

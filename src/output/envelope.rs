@@ -17,7 +17,7 @@ use crate::aero::station::station_output_name;
 use crate::files::{OutputError, write_atomic};
 use crate::pipeline::correlated::CorrelatedLoads;
 use crate::pipeline::sweep::CaseRow;
-use crate::plot::{Figure, Series};
+use crate::plot::{Corner, Figure, Series};
 
 /// One point of the envelope: a case's correlated loads.
 struct Point<'a> {
@@ -264,6 +264,7 @@ fn write_potatoes(dir: &Path, envelope: &Value) -> Result<(), OutputError> {
             x_label: &x_label,
             y_label: &y_label,
             series,
+            legend: Corner::emptiest(&pts),
         }
         .write(&dir.join(format!("potato_{name}.svg")))?;
     }

@@ -21,7 +21,7 @@ use serde_json::{Map, Value, json};
 
 use crate::files::{OutputError, write_atomic};
 use crate::pipeline::Case;
-use crate::plot::{Figure, Series};
+use crate::plot::{Corner, Figure, Series};
 use crate::rfa::accuracy::ErrorSummary;
 use crate::rfa::{Fit, Weighting, settings::WARN_REL_ERROR};
 
@@ -315,6 +315,7 @@ pub fn write_files(dir: &Path, fit: &Fit, report: &Value) -> Result<(), OutputEr
             x_label: "reduced frequency k",
             y_label: &y_label,
             series: entry_figure(fit, i, j),
+            legend: Corner::UpperRight,
         };
         let stem = format!("fit_{}_{}", file_part(&s.rows[i]), file_part(&s.columns[j]));
         let mut name = format!("{stem}.svg");

@@ -15,7 +15,7 @@ use serde_json::{Value, json};
 use crate::files::{OutputError, write_atomic};
 use crate::flutter::{FlutterResult, MethodResult};
 use crate::pipeline::Case;
-use crate::plot::{Figure, Series};
+use crate::plot::{Corner, Figure, Series};
 
 fn finite(v: f64) -> Value {
     if v.is_finite() { json!(v) } else { Value::Null }
@@ -195,6 +195,7 @@ fn write_plots(dir: &Path, case: &Case, r: &FlutterResult) -> Result<(), OutputE
             x_label: &x_label,
             y_label,
             series,
+            legend: Corner::UpperRight,
         };
         write_atomic(&dir.join(file), figure.render()?.as_bytes())?;
     }

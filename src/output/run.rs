@@ -29,7 +29,7 @@ use crate::files::{OutputError, write_atomic};
 use crate::output::fit::file_part;
 use crate::pipeline::Case;
 use crate::pipeline::{OutputFiles, RunResult};
-use crate::plot::{Figure, Series};
+use crate::plot::{Corner, Figure, Series};
 use crate::rfa;
 use crate::sim::gust::Gust;
 use crate::statespace::{self, StateSpace};
@@ -232,6 +232,7 @@ fn write_plots(dir: &Path, case: &Case, result: &RunResult) -> Result<(), Output
                 colour: 0,
                 markers: false,
             }],
+            legend: Corner::UpperRight,
         };
         let file = dir.join(format!("response_{}.svg", file_part(&s.name)));
         write_atomic(&file, figure.render()?.as_bytes())?;
