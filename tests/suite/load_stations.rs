@@ -609,10 +609,9 @@ fn sweep_writes_the_loads_envelope() {
             }
         }
         for q in ["shear", "bending", "torsion"] {
-            let largest = xy
+            let largest = points
                 .iter()
-                .zip(points)
-                .map(|(_, p)| p[q].as_f64().unwrap().abs())
+                .map(|p| p[q].as_f64().unwrap().abs())
                 .fold(0.0, f64::max);
             assert_eq!(st["critical"][q][q].as_f64().unwrap().abs(), largest);
         }
