@@ -147,7 +147,7 @@ pub fn summary_csv(summary: &Value, rows: &[CaseRow]) -> String {
 }
 
 /// Writes `<stem>.json` and `<stem>.csv` of a (shard) summary into `dir`, and for a whole
-/// sweep (stem `sweep_summary`) with load stations the loads envelope
+/// sweep (a summary without `shard`) with load stations the loads envelope
 /// ([`super::envelope`]).
 pub fn write_summary(
     dir: &Path,
@@ -163,7 +163,7 @@ pub fn write_summary(
         &dir.join(format!("{stem}.csv")),
         summary_csv(summary, rows).as_bytes(),
     )?;
-    if stem == "sweep_summary" {
+    if summary["shard"].is_null() {
         let scenario = summary["scenario"].as_str().unwrap_or("");
         super::envelope::write_envelope(dir, scenario, &summary["units"], rows)?;
     }

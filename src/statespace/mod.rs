@@ -50,6 +50,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use crate::aero::StationQuantity;
+use crate::aero::station::station_output_name;
 use crate::rfa::Fit;
 use crate::structure::StructuralModel;
 use crate::structure::inertia::StationInertia;
@@ -668,14 +669,15 @@ impl Assembly<'_> {
         }
     }
 
-    /// The inertial weights on q'' of a station row `station.<name>.<quantity>`, if known.
+    /// The inertial weights on q'' of a station row (named by [`station_output_name`]), if
+    /// known.
     fn station_inertia(&self, row: &str) -> Option<&[f64]> {
-        let (station, quantity) = row.strip_prefix("station.")?.rsplit_once('.')?;
-        let quantity = StationQuantity::ALL
-            .into_iter()
-            .find(|q| q.name() == quantity)?;
-        let s = self.stations.iter().find(|s| s.name == station)?;
-        s.inertia.as_ref().map(|i| i.of(quantity))
+        self.stations.iter().find_map(|s| {
+            let quantity = StationQuantity::ALL
+                .into_iter()
+                .find(|&q| station_output_name(&s.name, q) == row)?;
+            s.inertia.as_ref().map(|i| i.of(quantity))
+        })
     }
 }
 
