@@ -11,6 +11,7 @@ use doublet::files::write_atomic;
 use doublet::input;
 use doublet::nastran::bulk::Deck;
 use doublet::nastran::scenario::{Options, import};
+use doublet::output::fit::file_part;
 
 pub struct Args {
     pub deck: PathBuf,
@@ -28,20 +29,7 @@ fn run_name(path: &Path) -> String {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let name: String = stem
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect::<String>()
-        .trim_start_matches('.')
-        .chars()
-        .take(100)
-        .collect();
+    let name: String = file_part(&stem).chars().take(100).collect();
     if name.is_empty() {
         "imported".into()
     } else {
