@@ -19,6 +19,7 @@ use std::path::Path;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use doublet::aero::aic::assemble;
 use doublet::aero::dense::solve_in_place;
+use doublet::aero::solve_mixed;
 use doublet::input::parse;
 use doublet::pipeline::Case;
 use faer::prelude::*;
@@ -88,6 +89,19 @@ fn bench(c: &mut Criterion) {
                     let mut rhs = vec![vec![c64::new(1.0, 0.5); d.n]; 2];
                     solve_in_place(d, &mut rhs);
                     black_box(rhs)
+                },
+                BatchSize::LargeInput,
+            )
+        });
+        // The single-precision LU refined by GMRES that `AeroModel::solve` uses from
+        // MIXED_PRECISION_MIN_UNKNOWNS on (the f64 LU above is its baseline).
+        group.bench_function(format!("{name}/mixed_lu_and_solve"), |b| {
+            b.iter_batched(
+                || assemble(&m.mesh, m.mach, k, m.reduction),
+                |d| {
+                    let mut rhs = vec![vec![c64::new(1.0, 0.5); d.n]; 2];
+                    let refined = solve_mixed(d, &mut rhs, None);
+                    black_box((rhs, refined.map(|(_, steps)| steps)))
                 },
                 BatchSize::LargeInput,
             )

@@ -61,6 +61,38 @@ pub const SWEEP_TOLERANCE: f64 = 1e-12;
 /// D needs 2 to 4).
 pub const REFINEMENT_STEPS: usize = 12;
 
+/// The order of D from which [`AeroModel::solve`] factors it in single precision
+/// ([`solve_mixed`]). The f32 LU takes half the f64 one's time and the refinement's 2-4
+/// GMRES steps (each a product with D and a pair of triangular solves, O(n²)) cost a few
+/// percent of it at n = 1600 (`cargo bench --bench dpm`, README "Speed"); below some
+/// hundreds of unknowns the assembly outweighs the LU, and the small bundled models keep the
+/// f64 solution bit for bit.
+pub const MIXED_PRECISION_MIN_UNKNOWNS: usize = 1000;
+
+/// Solves D x = w for the columns of `solution` (in place) with D's LU in single precision,
+/// the answer refined by GMRES on the double-precision system to [`SWEEP_TOLERANCE`]
+/// (mixed-precision iterative refinement: M⁻¹D = I to the f32 round-off times D's condition
+/// number, so a few steps; Higham, "Accuracy and Stability of Numerical Algorithms", §12.1),
+/// from `start` or zero. Returns the f32 factors and the steps taken; `None` where the
+/// refinement did not converge in [`REFINEMENT_STEPS`] (a D too ill-conditioned for f32),
+/// and then the solution comes from an f64 LU of D.
+pub fn solve_mixed(
+    d: dense::ColumnMajor,
+    solution: &mut Vec<Vec<Complex64>>,
+    start: Option<&[Vec<Complex64>]>,
+) -> Option<(dense::SingleLuFactors, usize)> {
+    let lu = dense::SingleLuFactors::factor(&d);
+    // On failure GMRES leaves the right-hand sides as they were.
+    match krylov::solve_preconditioned(&d, &lu, solution, start, SWEEP_TOLERANCE, REFINEMENT_STEPS)
+    {
+        Ok(steps) => Some((lu, steps)),
+        Err(_) => {
+            dense::solve_in_place(d, solution);
+            None
+        }
+    }
+}
+
 /// How [`AeroModel::solve_sweep`] solved one reduced frequency.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SweepStep {
@@ -117,12 +149,18 @@ impl AeroModel {
         }
     }
 
-    /// Solves Eq. (15) for all modes at one reduced frequency, with one LU factorisation.
+    /// Solves Eq. (15) for all modes at one reduced frequency, with one LU factorisation:
+    /// in double precision below [`MIXED_PRECISION_MIN_UNKNOWNS`], above it in single
+    /// precision with the solution refined to [`SWEEP_TOLERANCE`] ([`solve_mixed`]).
     pub fn solve(&self, reduced_frequency: f64) -> FrequencyResult {
         let k = reduced_frequency;
         let d = aic::assemble(&self.mesh, self.mach, k, self.reduction);
         let mut solution = self.upwash(k, d.n);
-        dense::solve_in_place(d, &mut solution);
+        if d.n >= MIXED_PRECISION_MIN_UNKNOWNS {
+            solve_mixed(d, &mut solution, None);
+        } else {
+            dense::solve_in_place(d, &mut solution);
+        }
         self.result(k, solution)
     }
 
@@ -164,16 +202,18 @@ impl AeroModel {
                 // after its solve, so the next k start near their own preconditioner.
                 let lu_in_steps = (d.n / (33 * solution.len().max(1))).max(4);
                 let limit = 2 * lu_in_steps;
-                let gmres = |lu: &dense::SingleLuFactors,
-                             solution: &mut Vec<Vec<Complex64>>,
-                             start: Option<&[Vec<Complex64>]>,
-                             limit: usize| {
-                    krylov::solve_preconditioned(&d, lu, solution, start, SWEEP_TOLERANCE, limit)
-                };
                 // On failure GMRES leaves the right-hand sides as they were.
-                let attempt = anchor
-                    .as_ref()
-                    .map(|lu| gmres(lu, &mut solution, previous.as_deref(), limit));
+                let attempt = anchor.as_ref().map(|lu| {
+                    let start = previous.as_deref();
+                    krylov::solve_preconditioned(
+                        &d,
+                        lu,
+                        &mut solution,
+                        start,
+                        SWEEP_TOLERANCE,
+                        limit,
+                    )
+                });
                 match attempt {
                     Some(Ok(iterations)) => {
                         if iterations > lu_in_steps / 2 {
@@ -186,28 +226,13 @@ impl AeroModel {
                         }
                     }
                     None | Some(Err(_)) => {
-                        // D's own factors in single precision: GMRES then only refines (a few
-                        // steps: M⁻¹D = I to f32 round-off times the condition number).
-                        let lu = dense::SingleLuFactors::factor(&d);
-                        let refined =
-                            gmres(&lu, &mut solution, previous.as_deref(), REFINEMENT_STEPS);
-                        match refined {
-                            Ok(iterations) => {
-                                anchor = Some(lu);
-                                SweepStep::Factored {
-                                    reduced_frequency: k,
-                                    refinement_steps: Some(iterations),
-                                }
-                            }
-                            Err(_) => {
-                                anchor = None;
-                                double_only = true;
-                                dense::solve_in_place(d, &mut solution);
-                                SweepStep::Factored {
-                                    reduced_frequency: k,
-                                    refinement_steps: None,
-                                }
-                            }
+                        let refined = solve_mixed(d, &mut solution, previous.as_deref());
+                        let refinement_steps = refined.as_ref().map(|(_, steps)| *steps);
+                        double_only = refined.is_none();
+                        anchor = refined.map(|(lu, _)| lu);
+                        SweepStep::Factored {
+                            reduced_frequency: k,
+                            refinement_steps,
                         }
                     }
                 }

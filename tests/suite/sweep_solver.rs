@@ -2,12 +2,19 @@
 //! the first solved by GMRES preconditioned by an earlier k's single-precision LU factors
 //! (and the factored ones refined by GMRES from their own) must give the pressures of the
 //! double-precision factorisation, planar and non-planar (junction terms), to the tolerance
-//! the solver promises, and must actually iterate (not factor every k).
+//! the solver promises, and must actually iterate (not factor every k). `solve_mixed` (one
+//! D's f32 LU refined by GMRES, which `AeroModel::solve` uses on large models) is checked on
+//! matrices of known singular values: refined where f32 suffices, the f64 LU where not.
 
 use std::path::Path;
 
-use doublet::aero::{AeroModel, SweepStep};
+use doublet::aero::aic::assemble;
+use doublet::aero::dense::{ColumnMajor, solve_in_place};
+use doublet::aero::{
+    AeroModel, MIXED_PRECISION_MIN_UNKNOWNS, SWEEP_TOLERANCE, SweepStep, solve_mixed,
+};
 use doublet::input::parse;
+use num_complex::Complex64;
 
 const KS: [f64; 8] = [0.0, 0.02, 0.1, 0.2, 0.4, 0.7, 1.0, 1.5];
 
@@ -100,4 +107,150 @@ fn a_swept_t_tail_gives_each_factorisations_pressures() {
         + &surface("right", [1.0, 0.0, 3.0], 1.2, [1.6, 3.0, 3.0], 8, 16)
         + &surface("left", [1.0, 0.0, 3.0], 1.2, [1.6, -3.0, 3.0], 8, 16);
     check(&model(&t_tail));
+}
+
+/// D = U diag(σ) V with U, V unitary (products of Householder reflections of fixed pseudo-
+/// random vectors): a test matrix of known singular values.
+fn with_singular_values(sigma: &[f64]) -> ColumnMajor {
+    let n = sigma.len();
+    // A deterministic sequence in (-1, 1) (a linear congruential generator: reproducible).
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    };
+    let mut reflector = || {
+        let v: Vec<Complex64> = (0..n).map(|_| Complex64::new(next(), next())).collect();
+        let norm2: f64 = v.iter().map(|c| c.norm_sqr()).sum();
+        (v, norm2)
+    };
+    // H = I - 2 v v^H / (v^H v), applied to the columns (left) or rows (right) of a.
+    let reflect_left = |a: &mut [Complex64], (v, norm2): &(Vec<Complex64>, f64)| {
+        for column in a.chunks_mut(n) {
+            let dot: Complex64 = v.iter().zip(column.iter()).map(|(v, c)| v.conj() * c).sum();
+            for (c, v) in column.iter_mut().zip(v) {
+                *c -= v * (2.0 * dot / norm2);
+            }
+        }
+    };
+    let reflect_right = |a: &mut [Complex64], (v, norm2): &(Vec<Complex64>, f64)| {
+        for i in 0..n {
+            let dot: Complex64 = (0..n).map(|j| a[j * n + i] * v[j]).sum();
+            for j in 0..n {
+                a[j * n + i] -= dot * v[j].conj() * (2.0 / norm2);
+            }
+        }
+    };
+    let mut data = vec![Complex64::new(0.0, 0.0); n * n];
+    for (i, s) in sigma.iter().enumerate() {
+        data[i * n + i] = Complex64::new(*s, 0.0);
+    }
+    for _ in 0..2 {
+        let (u, v) = (reflector(), reflector());
+        reflect_left(&mut data, &u);
+        reflect_right(&mut data, &v);
+    }
+    ColumnMajor { n, data }
+}
+
+fn residual(d: &ColumnMajor, x: &[Complex64], w: &[Complex64]) -> f64 {
+    let n = d.n;
+    (0..n)
+        .map(|i| {
+            let dx: Complex64 = (0..n).map(|j| d.get(i, j) * x[j]).sum();
+            (w[i] - dx).norm_sqr()
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn frobenius(d: &ColumnMajor) -> f64 {
+    d.data.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt()
+}
+
+fn copy(d: &ColumnMajor) -> ColumnMajor {
+    ColumnMajor {
+        n: d.n,
+        data: d.data.clone(),
+    }
+}
+
+#[test]
+fn mixed_precision_refines_a_well_conditioned_system_to_the_sweep_tolerance() {
+    // Condition number 2: M⁻¹D = I to the f32 round-off, so GMRES converges in a few steps.
+    let sigma: Vec<f64> = (0..80).map(|i| 1.0 - 0.5 * i as f64 / 79.0).collect();
+    let d = with_singular_values(&sigma);
+    let w: Vec<Complex64> = (0..80)
+        .map(|i| Complex64::new(1.0, 0.01 * i as f64))
+        .collect();
+    let mut mixed = vec![w.clone()];
+    let refined = solve_mixed(copy(&d), &mut mixed, None);
+    let steps = refined.map(|(_, s)| s);
+    assert!(matches!(steps, Some(1..=4)), "{steps:?}");
+    let norm_w = w.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+    assert!(residual(&d, &mixed[0], &w) <= SWEEP_TOLERANCE * norm_w);
+    // Against the f64 LU: the error is at most the condition number (2) times the residual.
+    let mut direct = vec![w.clone()];
+    solve_in_place(copy(&d), &mut direct);
+    let scale = direct[0].iter().map(|c| c.norm()).fold(0.0, f64::max);
+    let e = mixed[0]
+        .iter()
+        .zip(&direct[0])
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(e <= 4.0 * SWEEP_TOLERANCE * scale * 80f64.sqrt(), "{e:e}");
+}
+
+#[test]
+fn mixed_precision_falls_back_to_the_double_precision_lu_when_f32_cannot_refine() {
+    // Ten singular values of 1 and fifty of 1e-10: D rounded to f32 (relative 6e-8) loses
+    // the small ones entirely, so its factors leave some fifty scattered eigenvalues in
+    // M⁻¹D, more than REFINEMENT_STEPS GMRES steps can resolve; the f64 LU must take over.
+    let sigma: Vec<f64> = (0..60).map(|i| if i < 10 { 1.0 } else { 1e-10 }).collect();
+    let d = with_singular_values(&sigma);
+    let w: Vec<Complex64> = (0..60)
+        .map(|i| Complex64::new((i % 7) as f64, 1.0))
+        .collect();
+    let mut mixed = vec![w.clone()];
+    assert!(solve_mixed(copy(&d), &mut mixed, None).is_none());
+    // Exactly the f64 LU's solution (GMRES leaves the right-hand side as it was on failure).
+    let mut direct = vec![w.clone()];
+    solve_in_place(copy(&d), &mut direct);
+    assert_eq!(mixed, direct);
+    // Backward stable: the residual is round-off relative to ‖D‖ ‖x‖ (Higham, Thm. 9.4).
+    let norm_x = mixed[0].iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+    let r = residual(&d, &mixed[0], &w);
+    assert!(r <= 1e-12 * frobenius(&d) * norm_x, "{r:e}");
+}
+
+#[test]
+fn a_single_solve_above_the_mixed_precision_order_gives_the_f64_pressures() {
+    // Both halves explicit: 2 x 10 x 60 = 1200 unknowns, above MIXED_PRECISION_MIN_UNKNOWNS,
+    // so `AeroModel::solve` factors in f32 and refines; against the f64 LU of the same D.
+    let wing = surface("right", [0.0, 0.0, 0.0], 2.0, [1.0, 6.0, 0.0], 10, 60)
+        + &surface("left", [0.0, 0.0, 0.0], 2.0, [1.0, -6.0, 0.0], 10, 60);
+    let model = model(&wing);
+    assert!(model.unknowns() >= MIXED_PRECISION_MIN_UNKNOWNS);
+    let k = 0.7;
+    let mixed = model.solve(k);
+    let d = assemble(&model.mesh, model.mach, k, model.reduction);
+    let mut direct: Vec<Vec<Complex64>> = model
+        .modes
+        .iter()
+        .map(|m| m.upwash(&model.mesh, &model.control_surfaces, k))
+        .collect();
+    solve_in_place(d, &mut direct);
+    for (ps, pd) in mixed.pressure.iter().zip(&direct) {
+        let scale = pd.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let e = ps
+            .iter()
+            .zip(pd)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        // As in `check`: residual 1e-12, pressures to the condition number times it.
+        assert!(e <= 1e-10 * scale, "{e:e} of {scale:e}");
+        assert!(e > 0.0, "the f32 route was not taken");
+    }
 }
