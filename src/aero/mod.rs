@@ -78,7 +78,7 @@ pub const MIXED_PRECISION_MIN_UNKNOWNS: usize = 1000;
 /// and then the solution comes from an f64 LU of D.
 pub fn solve_mixed(
     d: dense::ColumnMajor,
-    solution: &mut Vec<Vec<Complex64>>,
+    solution: &mut [Vec<Complex64>],
     start: Option<&[Vec<Complex64>]>,
 ) -> Option<(dense::SingleLuFactors, usize)> {
     let lu = dense::SingleLuFactors::factor(&d);
