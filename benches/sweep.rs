@@ -1,7 +1,9 @@
-//! A GAF's frequency sweep on an aircraft-size mesh (issue 24, item 2): every k factored
-//! (`AeroModel::solve`, the baseline) against `AeroModel::solve_sweep` (GMRES preconditioned
-//! by an earlier k's LU factors, factoring only where that would cost more), side by side in
-//! one run, with the largest difference of their pressures.
+//! A GAF's frequency sweep on an aircraft-size mesh (issue 24, item 2): every k factored in
+//! double precision (`AeroModel::solve_double_precision`, the baseline), every k factored in
+//! single precision and refined (`AeroModel::solve`, mixed precision alone) and
+//! `AeroModel::solve_sweep` (GMRES preconditioned by an earlier k's f32 LU factors, factoring
+//! only where that would cost more), side by side in one run, with the largest difference of
+//! their pressures from the baseline's.
 //!
 //! `cargo bench --bench sweep` (plain timing, no criterion: one sweep takes minutes).
 //! A rectangular AR 10 wing at M 0.5, both halves explicit (no symmetry, as a whole aircraft
@@ -68,10 +70,14 @@ fn main() {
     let d = doublet::aero::aic::assemble(&model.mesh, model.mach, 0.5, model.reduction);
     let assembly = start.elapsed().as_secs_f64();
     let start = Instant::now();
+    let single = doublet::aero::dense::SingleLuFactors::factor(&d);
+    let factor_single = start.elapsed().as_secs_f64();
+    drop(single);
+    let start = Instant::now();
     let lu = doublet::aero::dense::LuFactors::factor(d);
     let factor = start.elapsed().as_secs_f64();
     drop(lu);
-    println!("k 0.5: assembly {assembly:.2} s, LU {factor:.2} s");
+    println!("k 0.5: assembly {assembly:.2} s, LU f64 {factor:.2} s, LU f32 {factor_single:.2} s");
     if std::env::var("DOUBLET_SWEEP_SPLIT_ONLY").is_ok() {
         return;
     }
@@ -88,11 +94,17 @@ fn main() {
         return;
     }
     let start = Instant::now();
-    let direct: Vec<_> = KS.iter().map(|&k| model.solve(k)).collect();
+    let direct: Vec<_> = KS
+        .iter()
+        .map(|&k| model.solve_double_precision(k))
+        .collect();
     let direct_time = start.elapsed().as_secs_f64();
-    for ((step, s), d) in steps.iter().zip(&swept).zip(&direct) {
+    let start = Instant::now();
+    let mixed: Vec<_> = KS.iter().map(|&k| model.solve(k)).collect();
+    let mixed_time = start.elapsed().as_secs_f64();
+    let worst = |result: &doublet::aero::FrequencyResult, d: &doublet::aero::FrequencyResult| {
         let mut worst: f64 = 0.0;
-        for (ps, pd) in s.pressure.iter().zip(&d.pressure) {
+        for (ps, pd) in result.pressure.iter().zip(&d.pressure) {
             let scale = pd.iter().map(|p| p.norm()).fold(0.0, f64::max).max(1e-300);
             let e = ps
                 .iter()
@@ -101,6 +113,9 @@ fn main() {
                 .fold(0.0, f64::max);
             worst = worst.max(e / scale);
         }
+        worst
+    };
+    for (((step, s), m), d) in steps.iter().zip(&swept).zip(&mixed).zip(&direct) {
         let how = match step {
             SweepStep::Factored {
                 refinement_steps: Some(r),
@@ -110,12 +125,16 @@ fn main() {
             SweepStep::Iterative { iterations, .. } => format!("GMRES {iterations}"),
         };
         println!(
-            "k {:5.2}: {how:9} max |Δp - Δp_LU| / max |Δp_LU| {worst:.1e}",
-            d.reduced_frequency
+            "k {:5.2}: {how:9} max |Δp - Δp_LU| / max |Δp_LU|: sweep {:.1e}, mixed {:.1e}",
+            d.reduced_frequency,
+            worst(s, d),
+            worst(m, d)
         );
     }
     println!(
-        "every k factored {direct_time:.2} s; sweep {sweep_time:.2} s; ratio {:.2}",
+        "every k factored in f64 {direct_time:.2} s; every k factored in f32 and refined \
+         {mixed_time:.2} s (ratio {:.2}); sweep {sweep_time:.2} s (ratio {:.2})",
+        direct_time / mixed_time,
         direct_time / sweep_time
     );
 }

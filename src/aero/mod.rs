@@ -153,10 +153,22 @@ impl AeroModel {
     /// in double precision below [`MIXED_PRECISION_MIN_UNKNOWNS`], above it in single
     /// precision with the solution refined to [`SWEEP_TOLERANCE`] ([`solve_mixed`]).
     pub fn solve(&self, reduced_frequency: f64) -> FrequencyResult {
-        let k = reduced_frequency;
+        self.solve_factored(
+            reduced_frequency,
+            self.unknowns() >= MIXED_PRECISION_MIN_UNKNOWNS,
+        )
+    }
+
+    /// [`Self::solve`] with D's LU in double precision at any order: the reference the
+    /// mixed-precision and iterative solutions are checked and timed against.
+    pub fn solve_double_precision(&self, reduced_frequency: f64) -> FrequencyResult {
+        self.solve_factored(reduced_frequency, false)
+    }
+
+    fn solve_factored(&self, k: f64, mixed: bool) -> FrequencyResult {
         let d = aic::assemble(&self.mesh, self.mach, k, self.reduction);
         let mut solution = self.upwash(k, d.n);
-        if d.n >= MIXED_PRECISION_MIN_UNKNOWNS {
+        if mixed {
             solve_mixed(d, &mut solution, None);
         } else {
             dense::solve_in_place(d, &mut solution);

@@ -8,7 +8,6 @@
 
 use std::path::Path;
 
-use doublet::aero::aic::assemble;
 use doublet::aero::dense::{ColumnMajor, solve_in_place};
 use doublet::aero::{
     AeroModel, MIXED_PRECISION_MIN_UNKNOWNS, SWEEP_TOLERANCE, SweepStep, solve_mixed,
@@ -68,7 +67,7 @@ fn check(model: &AeroModel) {
     // (n / 33 m each): the low k at least go by GMRES.
     assert!(iterative >= 3, "{steps:?}");
     for (s, &k) in swept.iter().zip(&KS) {
-        let direct = model.solve(k);
+        let direct = model.solve_double_precision(k);
         assert_eq!(s.reduced_frequency, k);
         for mode in 0..direct.pressure.len() {
             let (ps, pd) = (&s.pressure[mode], &direct.pressure[mode]);
@@ -235,14 +234,8 @@ fn a_single_solve_above_the_mixed_precision_order_gives_the_f64_pressures() {
     assert!(model.unknowns() >= MIXED_PRECISION_MIN_UNKNOWNS);
     let k = 0.7;
     let mixed = model.solve(k);
-    let d = assemble(&model.mesh, model.mach, k, model.reduction);
-    let mut direct: Vec<Vec<Complex64>> = model
-        .modes
-        .iter()
-        .map(|m| m.upwash(&model.mesh, &model.control_surfaces, k))
-        .collect();
-    solve_in_place(d, &mut direct);
-    for (ps, pd) in mixed.pressure.iter().zip(&direct) {
+    let direct = model.solve_double_precision(k);
+    for (ps, pd) in mixed.pressure.iter().zip(&direct.pressure) {
         let scale = pd.iter().map(|p| p.norm()).fold(0.0, f64::max);
         let e = ps
             .iter()
