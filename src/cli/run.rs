@@ -11,7 +11,7 @@ use doublet::input::sweep::load;
 use doublet::output::run::{write_files, write_files_to};
 use doublet::output::sweep::{merge, summary_json, summary_text, write_summary};
 use doublet::pipeline::fit_cache::FitCache;
-use doublet::pipeline::sweep::{self, Shard};
+use doublet::pipeline::sweep::Shard;
 
 /// `doublet run FILE [--out DIR] [--shard i/n] [--spawn] [--fit-cache DIR]`: a sweep when
 /// the file has `[sweep]`, else one run.
@@ -43,7 +43,9 @@ pub fn command(
     }
     let stop = super::interrupt_flag();
     let dir = super::output_dir(out, &sweep.name);
-    let run = sweep::run(
+    // Cases without files of their own advance in groups (pipeline::campaign); the others
+    // write their folders as each ends.
+    let run = doublet::pipeline::campaign::run(
         &sweep,
         shard,
         cache.as_ref(),

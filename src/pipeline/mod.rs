@@ -9,6 +9,7 @@
 //! values; none prints. Long stages report to a [`Progress`] observer; the time loop stops
 //! when the caller's `stop` flag is set (Ctrl-C in the binary).
 
+pub mod campaign;
 pub mod correlated;
 mod error;
 pub mod fit_cache;
@@ -52,8 +53,11 @@ pub struct LogSettings {
 
 /// Which files a run writes (`[output] files`): `summary` (summary.json, model.json), `csv`
 /// (timeseries.csv, states.csv), `mcap` (run.mcap, run.foxglove-layout.json), `rrd` (run.rrd,
-/// with the `rerun` cargo feature), `svg` (the response plots). All by default; a campaign of thousands of cases
-/// wants `["summary"]` (the sweep summary is written in any case).
+/// with the `rerun` cargo feature), `svg` (the response plots), and for a sweep `table` (one
+/// results table per shard, results.csv and, with the `rerun` cargo feature, results.arrow:
+/// [`crate::output::results`]). All by default; a campaign of thousands of cases wants
+/// `["table"]`: no case folders, and its cases advance together ([`campaign`]) (the sweep
+/// summary is written in any case).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct OutputFiles {
     pub summary: bool,
@@ -61,11 +65,13 @@ pub struct OutputFiles {
     pub mcap: bool,
     pub rrd: bool,
     pub svg: bool,
+    /// A sweep's results table (a single run writes none).
+    pub table: bool,
 }
 
 impl OutputFiles {
     /// The names `[output] files` accepts, in this order.
-    pub const NAMES: [&'static str; 5] = ["summary", "csv", "mcap", "rrd", "svg"];
+    pub const NAMES: [&'static str; 6] = ["summary", "csv", "mcap", "rrd", "svg", "table"];
 
     /// Every file.
     pub const ALL: OutputFiles = OutputFiles {
@@ -74,6 +80,7 @@ impl OutputFiles {
         mcap: true,
         rrd: true,
         svg: true,
+        table: true,
     };
 
     /// No file.
@@ -83,6 +90,7 @@ impl OutputFiles {
         mcap: false,
         rrd: false,
         svg: false,
+        table: false,
     };
 
     /// The flag of the kind `name` (one of [`OutputFiles::NAMES`]).
@@ -93,6 +101,7 @@ impl OutputFiles {
             "mcap" => Some(&mut self.mcap),
             "rrd" => Some(&mut self.rrd),
             "svg" => Some(&mut self.svg),
+            "table" => Some(&mut self.table),
             _ => None,
         }
     }

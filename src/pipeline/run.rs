@@ -30,6 +30,14 @@ pub fn isa_speed_of_sound(altitude: f64) -> f64 {
 /// Under continuous turbulence the model's first input is the white noise instead
 /// ([`crate::sim::gust_filter`]): see [`turbulence_inputs_at`].
 pub fn inputs_at(plant: &Plant, setup: &RunSetup, t: f64) -> DVector<f64> {
+    let mut v = vec![0.0; 3 + plant.actuators.len()];
+    write_inputs_at(plant, setup, t, &mut v);
+    DVector::from_vec(v)
+}
+
+/// [`inputs_at`] into `out` (3 + one per actuator), without allocating: the batched time loop
+/// of a campaign ([`super::campaign`]) fills its input columns with it.
+pub fn write_inputs_at(plant: &Plant, setup: &RunSetup, t: f64, out: &mut [f64]) {
     let u = setup.flight.airspeed;
     let tau = t - setup.gust_start_time;
     // Shapes in penetration s = U τ: d/dt = U d/ds.
@@ -40,31 +48,27 @@ pub fn inputs_at(plant: &Plant, setup: &RunSetup, t: f64) -> DVector<f64> {
         Some(Gust::Tabulated(g)) => g.velocity(tau),
         _ => (0.0, 0.0, 0.0),
     };
-    let mut v = vec![w, dw, ddw];
-    v.extend(commands_at(plant, setup, t));
-    DVector::from_vec(v)
+    out[..3].copy_from_slice(&[w, dw, ddw]);
+    write_commands_at(plant, setup, t, &mut out[3..]);
 }
 
 /// The input vector under continuous turbulence: the noise sample, then the commands.
 pub fn turbulence_inputs_at(plant: &Plant, setup: &RunSetup, t: f64, noise: f64) -> DVector<f64> {
-    let mut v = vec![noise];
-    v.extend(commands_at(plant, setup, t));
+    let mut v = vec![0.0; 1 + plant.actuators.len()];
+    v[0] = noise;
+    write_commands_at(plant, setup, t, &mut v[1..]);
     DVector::from_vec(v)
 }
 
 /// The open-loop command (rad) of every actuator at t: the sum of its `[[command]]` signals.
-fn commands_at(plant: &Plant, setup: &RunSetup, t: f64) -> Vec<f64> {
-    let mut v = Vec::new();
-    for a in 0..plant.actuators.len() {
-        v.push(
-            setup
-                .commands
-                .iter()
-                .filter(|(i, _)| *i == a)
-                .fold(0.0, |sum, (_, c)| sum + c.value(t)),
-        );
+fn write_commands_at(plant: &Plant, setup: &RunSetup, t: f64, out: &mut [f64]) {
+    for (a, slot) in out.iter_mut().enumerate().take(plant.actuators.len()) {
+        *slot = setup
+            .commands
+            .iter()
+            .filter(|(i, _)| *i == a)
+            .fold(0.0, |sum, (_, c)| sum + c.value(t));
     }
-    v
 }
 
 /// What a run tells about itself; the binary prints these, the logs carry them.
@@ -257,7 +261,7 @@ impl Case {
 
     /// The aerodynamics use the Mach number of the flow; the airspeed and altitude imply
     /// their own (ISA, in SI: the airspeed and altitude are taken to metres).
-    fn mach_mismatch(&self, setup: &RunSetup) -> Option<RunWarning> {
+    pub(crate) fn mach_mismatch(&self, setup: &RunSetup) -> Option<RunWarning> {
         let metre = self.units.metre();
         let implied =
             setup.flight.airspeed * metre / isa_speed_of_sound(setup.flight.altitude * metre);

@@ -150,11 +150,22 @@ pub struct SweepRun {
     pub fits: usize,
     /// Of them, read from the `--fit-cache` folder.
     pub fits_from_cache: usize,
+    /// The cases advanced together ([`super::campaign`]) and their groups of one state
+    /// space; 0 on the plain path.
+    pub batched: usize,
+    pub groups: usize,
+    /// Wall time of each phase of the run after the fits, in order (a campaign's: state
+    /// spaces and groups, Φ and Γ, batched time loops, plain cases).
+    pub phases: Vec<(&'static str, std::time::Duration)>,
 }
+
+/// Per case: its row and warnings, or None when skipped after Ctrl-C, or why it failed.
+pub(super) type Outcome = Result<Option<(CaseRow, Vec<String>)>, String>;
 
 /// Runs the cases of `sweep` selected by `shard`; each finished run goes to `write_case`,
 /// which returns its warnings. `stop` (Ctrl-C) ends every running time loop early and skips
-/// the cases not yet started.
+/// the cases not yet started. (A campaign of cases without files of their own goes faster
+/// through [`super::campaign::run`].)
 pub fn run<E: std::fmt::Display>(
     sweep: &Sweep,
     shard: Option<Shard>,
@@ -163,58 +174,96 @@ pub fn run<E: std::fmt::Display>(
     stop: &AtomicBool,
     write_case: impl Fn(&SweepCase, &RunResult) -> Result<Vec<String>, E> + Sync,
 ) -> Result<SweepRun, PipelineError> {
-    let selected: Vec<&SweepCase> = sweep
-        .cases
-        .iter()
-        .filter(|c| shard.is_none_or(|s| s.selects(c.index)))
-        .collect();
+    let selected = selected_cases(sweep, shard);
     let (fits, cache_warnings, cache_hits) = fits_by_mach(&selected, cache, progress)?;
     progress.start(
         &format!("sweep {}", sweep.parameter),
         selected.len() as u64,
         "cases",
     );
-    // Per case: its row and warnings, or None when skipped after Ctrl-C.
-    type Outcome = Result<Option<(CaseRow, Vec<String>)>, String>;
     let results: Vec<Outcome> = selected
         .par_iter()
-        .map(|case| {
-            if stop.load(Ordering::SeqCst) {
-                return Ok(None);
-            }
-            let failed = |e: &dyn std::fmt::Display| format!("case {}: {e}", case.name);
-            let fit = fits
-                .iter()
-                .find(|(m, _)| *m == case.case.model.mach.to_bits())
-                .map(|(_, f)| f);
-            let result = case
-                .case
-                .simulate(fit, &Silent, stop)
-                .map_err(|e| failed(&e))?;
-            let written = write_case(case, &result).map_err(|e| failed(&e))?;
-            progress.advance(1);
-            let mut warnings: Vec<String> =
-                result.warnings.iter().map(ToString::to_string).collect();
-            if let Err(e) = &result.steady_loads {
-                warnings.push(format!(
-                    "the [trim] of this case does not solve, so its envelope points have no 1 g \
-                     totals: {e}"
-                ));
-            }
-            Ok(Some((
-                CaseRow::of(case, &result),
-                warnings.into_iter().chain(written).collect(),
-            )))
-        })
+        .map(|case| simulate_case(case, &fits, progress, stop, &write_case))
         .collect();
     progress.finish();
+    Ok(gather(
+        selected.len(),
+        fits.len(),
+        cache_hits,
+        cache_warnings,
+        results,
+    ))
+}
+
+/// The cases of `sweep` that `shard` selects, in order.
+pub(super) fn selected_cases(sweep: &Sweep, shard: Option<Shard>) -> Vec<&SweepCase> {
+    sweep
+        .cases
+        .iter()
+        .filter(|c| shard.is_none_or(|s| s.selects(c.index)))
+        .collect()
+}
+
+/// One case the plain way: [`Case::simulate`] on its Mach number's fit, then `write_case`.
+pub(super) fn simulate_case<E: std::fmt::Display>(
+    case: &SweepCase,
+    fits: &[(u64, rfa::Fit)],
+    progress: &dyn Progress,
+    stop: &AtomicBool,
+    write_case: &(impl Fn(&SweepCase, &RunResult) -> Result<Vec<String>, E> + Sync),
+) -> Outcome {
+    if stop.load(Ordering::SeqCst) {
+        return Ok(None);
+    }
+    let failed = |e: &dyn std::fmt::Display| format!("case {}: {e}", case.name);
+    let result = case
+        .case
+        .simulate(fit_of(fits, &case.case), &Silent, stop)
+        .map_err(|e| failed(&e))?;
+    let written = write_case(case, &result).map_err(|e| failed(&e))?;
+    progress.advance(1);
+    let mut warnings: Vec<String> = result.warnings.iter().map(ToString::to_string).collect();
+    if let Err(e) = &result.steady_loads {
+        warnings.push(steady_loads_warning(e));
+    }
+    Ok(Some((
+        CaseRow::of(case, &result),
+        warnings.into_iter().chain(written).collect(),
+    )))
+}
+
+/// The fit of the case's Mach number among `fits` ([`fits_by_mach`]).
+pub(super) fn fit_of<'a>(fits: &'a [(u64, rfa::Fit)], case: &Case) -> Option<&'a rfa::Fit> {
+    fits.iter()
+        .find(|(m, _)| *m == case.model.mach.to_bits())
+        .map(|(_, f)| f)
+}
+
+/// The warning of a case whose `[trim]` does not solve.
+pub(super) fn steady_loads_warning(e: &str) -> String {
+    format!(
+        "the [trim] of this case does not solve, so its envelope points have no 1 g totals: {e}"
+    )
+}
+
+/// The [`SweepRun`] of the outcomes of the selected cases (in their order).
+pub(super) fn gather(
+    selected: usize,
+    fits: usize,
+    fits_from_cache: usize,
+    cache_warnings: Vec<String>,
+    results: Vec<Outcome>,
+) -> SweepRun {
     let mut out = SweepRun {
         rows: Vec::new(),
         warnings: Vec::new(),
         errors: Vec::new(),
-        selected: selected.len(),
-        fits: fits.len(),
-        fits_from_cache: cache_hits,
+        selected,
+        fits,
+        fits_from_cache,
+        batched: 0,
+        groups: 0,
+        phases: Vec::new(),
     };
     if !cache_warnings.is_empty() {
         out.warnings.push(("sweep".to_string(), cache_warnings));
@@ -234,18 +283,17 @@ pub fn run<E: std::fmt::Display>(
         out.warnings.push((
             "sweep".to_string(),
             vec![format!(
-                "interrupted (Ctrl-C): {skipped} of {} cases not run",
-                selected.len()
+                "interrupted (Ctrl-C): {skipped} of {selected} cases not run"
             )],
         ));
     }
-    Ok(out)
+    out
 }
 
 /// One fit per distinct Mach number (bit-equal) of the cases, in order, one at a time, read
 /// from `cache` when it has them; the cache's warnings and how many it gave.
 #[allow(clippy::type_complexity)]
-fn fits_by_mach(
+pub(super) fn fits_by_mach(
     cases: &[&SweepCase],
     cache: Option<&FitCache>,
     progress: &dyn Progress,

@@ -2,6 +2,7 @@
 //! [`command`]; [`gust_filter`] puts the turbulence filter in front of the model) and the
 //! integration of its state space ([`integrate`], [`simulate`]).
 
+pub mod batch;
 pub mod command;
 pub mod gust;
 pub mod gust_filter;

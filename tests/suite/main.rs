@@ -5,6 +5,7 @@
 mod common;
 
 mod bad_input;
+mod campaign;
 mod dask_example;
 mod determinism;
 mod distributed;
