@@ -119,6 +119,102 @@ pub fn write_atomic_at(
     sync_folder(dir).map_err(|e| failed(format!("cannot sync folder {}: {e}", dir.display())))
 }
 
+/// Files written together, each atomically, with one sync for all of them (a sweep's summary,
+/// results table and envelope): [`Staged::write`] fills a temporary sibling of each target
+/// (not synced), [`Staged::commit`] makes them durable at once (Linux: one `syncfs` of their
+/// file system; elsewhere one fsync per file), renames them into place and syncs each folder
+/// once. Dropped without a commit (an error on the way), it removes its temporary files and
+/// leaves every target as it was.
+#[derive(Default)]
+pub struct Staged {
+    files: Vec<(PathBuf, tempfile::TempPath)>,
+}
+
+impl Staged {
+    pub fn new() -> Staged {
+        Staged::default()
+    }
+
+    /// Writes `bytes` to a temporary sibling of `path` (creating the folder if needed).
+    pub fn write(&mut self, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+        let failed = |cause: String| OutputError::Write {
+            path: path.to_path_buf(),
+            cause,
+        };
+        let (dir, builder_prefix) = temp_parts(path);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| failed(format!("cannot create folder {}: {e}", dir.display())))?;
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&builder_prefix).suffix(".tmp");
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let mut file = builder.tempfile_in(&dir).map_err(|e| {
+            failed(format!(
+                "cannot create a temporary file in {}: {e}",
+                dir.display()
+            ))
+        })?;
+        file.write_all(bytes).map_err(|e| failed(e.to_string()))?;
+        self.files.push((path.to_path_buf(), file.into_temp_path()));
+        Ok(())
+    }
+
+    /// Syncs the staged files, renames each over its target and syncs their folders.
+    pub fn commit(self) -> Result<(), OutputError> {
+        let Some((first, _)) = self.files.first() else {
+            return Ok(());
+        };
+        let failed = |path: &Path, cause: String| OutputError::Write {
+            path: path.to_path_buf(),
+            cause,
+        };
+        #[cfg(target_os = "linux")]
+        {
+            let (dir, _) = temp_parts(first);
+            let folder = std::fs::File::open(&dir)
+                .map_err(|e| failed(first, format!("cannot open folder {}: {e}", dir.display())))?;
+            rustix::fs::syncfs(&folder).map_err(|e| failed(first, format!("cannot sync: {e}")))?;
+        }
+        #[cfg(not(target_os = "linux"))]
+        for (path, tmp) in &self.files {
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open(tmp)
+                .and_then(|f| f.sync_all())
+                .map_err(|e| failed(path, format!("cannot sync: {e}")))?;
+        }
+        let _ = first;
+        let mut folders: Vec<PathBuf> = Vec::new();
+        for (path, tmp) in self.files {
+            tmp.persist(&path)
+                .map_err(|e| failed(&path, e.error.to_string()))?;
+            let (dir, _) = temp_parts(&path);
+            if !folders.contains(&dir) {
+                folders.push(dir);
+            }
+        }
+        for dir in folders {
+            sync_folder(&dir)
+                .map_err(|e| failed(&dir, format!("cannot sync folder {}: {e}", dir.display())))?;
+        }
+        Ok(())
+    }
+}
+
+/// The folder of `path` (`.` for a bare name) and the prefix of its temporary siblings.
+fn temp_parts(path: &Path) -> (PathBuf, String) {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    (dir, format!(".{name}."))
+}
+
 /// Makes a rename in `dir` durable (fsync of the folder; POSIX leaves a rename in the page
 /// cache until then). Elsewhere a folder cannot be opened for syncing, and the rename is all.
 fn sync_folder(dir: &Path) -> std::io::Result<()> {

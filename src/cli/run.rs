@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::bail;
 use doublet::input;
-use doublet::input::sweep::load;
+use doublet::input::sweep::load_selected;
 use doublet::output::run::{write_files, write_files_to};
-use doublet::output::sweep::{merge, summary_json, summary_text, write_summary};
+use doublet::output::sweep::{merge, summary_json, summary_text, write_summary_and_table};
 use doublet::pipeline::fit_cache::FitCache;
 use doublet::pipeline::sweep::Shard;
 
@@ -23,7 +23,8 @@ pub fn command(
     fit_cache: Option<PathBuf>,
 ) -> anyhow::Result<()> {
     let cache = fit_cache.map(FitCache::new);
-    let Some(sweep) = load(file)? else {
+    // A shard keeps (and validates in full) its own cases only.
+    let Some(sweep) = load_selected(file, shard)? else {
         if let Some(s) = shard {
             bail!(
                 "--shard {}/{}: {} has no [sweep] table; --shard splits the cases of a sweep",
@@ -58,7 +59,7 @@ pub fn command(
         &sweep.file.display().to_string(),
         &sweep.parameters,
         &sweep.scenario_hash,
-        sweep.cases.len(),
+        sweep.cases_total,
         shard,
         &run.rows,
     );
@@ -66,7 +67,13 @@ pub fn command(
         Some(s) => format!("sweep_summary.{}", s.suffix()),
         None => "sweep_summary".to_string(),
     };
-    write_summary(&dir, &stem, &summary, &run.rows)?;
+    // `[output] files` is the scenario's, the same in every case.
+    let table = sweep
+        .cases
+        .first()
+        .and_then(|c| c.case.run.as_ref())
+        .is_some_and(|r| r.files.table);
+    write_summary_and_table(&dir, &stem, &summary, &run.rows, table)?;
     if !run.errors.is_empty() {
         bail!(
             "{} of {} cases failed (the others are written):\n{}",
@@ -86,7 +93,7 @@ pub fn command(
         "{}: sweep of {} over {} cases{}, {} ran ({} GAF fit{}{})",
         sweep.name,
         sweep.parameter,
-        sweep.cases.len(),
+        sweep.cases_total,
         shard
             .map(|s| format!(" (shard {}/{})", s.index, s.count))
             .unwrap_or_default(),

@@ -32,6 +32,7 @@
 use std::collections::HashSet;
 use std::path::Path;
 
+use rayon::prelude::*;
 use serde::Deserialize;
 
 use crate::input::InputError;
@@ -126,16 +127,33 @@ fn invalid(file: &Path, key: &str, message: impl std::fmt::Display) -> InputErro
 
 /// Reads a scenario file; `Ok(None)` when it has no `[sweep]` table.
 pub fn load(file: &Path) -> Result<Option<Sweep>, InputError> {
+    load_selected(file, None)
+}
+
+/// [`load`] keeping only the cases `shard` selects ([`parse_selected`]).
+pub fn load_selected(file: &Path, shard: Option<Shard>) -> Result<Option<Sweep>, InputError> {
     let text = std::fs::read_to_string(file).map_err(|source| InputError::Io {
         file: file.to_path_buf(),
         source,
     })?;
-    parse(&text, file)
+    parse_selected(&text, file, shard)
 }
 
 /// Parses scenario text with a `[sweep]` table into its validated cases (`Ok(None)` without
 /// the table); `file` is used in messages and to resolve the scenario's file references.
 pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
+    parse_selected(text, file, None)
+}
+
+/// [`parse`], keeping only the cases `shard` selects (`Sweep::cases_total` counts them all):
+/// a shard of a 100 000-case campaign holds its own cases only. Every case's values and name
+/// are checked; the whole-scenario validation is made for the kept cases (and the first),
+/// in parallel: each shard validates the cases it runs.
+pub fn parse_selected(
+    text: &str,
+    file: &Path,
+    shard: Option<Shard>,
+) -> Result<Option<Sweep>, InputError> {
     let mut table: toml::Table = match toml::from_str(text) {
         Ok(t) => t,
         // The scenario parser gives the syntax error in its usual form.
@@ -175,9 +193,13 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
     }
     let axes = &sweep_axes.axes;
     let mut names = HashSet::new();
-    let mut cases = Vec::new();
-    // The Cartesian product in the order written: the last parameter varies fastest.
+    // The Cartesian product in the order written: the last parameter varies fastest. First
+    // the cheap checks of every case, in order, up to the first that fails; then the
+    // scenario validation of the kept cases in parallel; the first error in case order wins,
+    // as in one pass.
     let count: usize = axes.iter().map(|(_, v)| v.len()).product();
+    let mut pending: Vec<(usize, String, Vec<f64>, String, toml::Table)> = Vec::new();
+    let mut check_error: Option<(usize, InputError)> = None;
     for index in 0..count {
         let mut rest = index;
         let mut picks = vec![0; axes.len()];
@@ -185,16 +207,31 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
             picks[a] = rest % values.len();
             rest /= values.len();
         }
-        let mut case = table.clone();
+        let keep = index == 0 || shard.is_none_or(|s| s.selects(index));
+        let mut case = if keep {
+            table.clone()
+        } else {
+            toml::Table::new()
+        };
         let mut values = Vec::with_capacity(axes.len());
         let mut parts = Vec::with_capacity(axes.len());
+        let mut failed = None;
         for (a, (parameter, list)) in axes.iter().enumerate() {
             let value = list[picks[a]];
             let key = format!("{}[{}]", sweep_axes.key(a), picks[a]);
-            check_value(&table, parameter, value).map_err(|m| invalid(file, &key, m))?;
-            set_value(&mut case, parameter, value);
+            if let Err(m) = check_value(&table, parameter, value) {
+                failed = Some(invalid(file, &key, m));
+                break;
+            }
+            if keep {
+                set_value(&mut case, parameter, value);
+            }
             values.push(value);
             parts.push(case_name(parameter, value));
+        }
+        if let Some(e) = failed {
+            check_error = Some((index, e));
+            break;
         }
         let name = parts.join(GRID_SEPARATOR);
         let key = if axes.len() == 1 {
@@ -203,29 +240,54 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
             format!("sweep.grid (case {index}, {name})")
         };
         if !names.insert(name.clone()) {
-            return Err(invalid(
+            let e = invalid(
                 file,
                 &key,
                 format!(
                     "{} repeats an earlier value (case `{name}`); list each value once",
                     values[0]
                 ),
-            ));
+            );
+            check_error = Some((index, e));
+            break;
         }
-        let case_text = toml::to_string(&case)
-            .map_err(|e| invalid(file, &key, format!("cannot write case {name}: {e}")))?;
-        let case = super::parse(&case_text, file)
-            .map_err(|e| invalid(file, &key, format!("{name}: {e}")))?;
-        cases.push(SweepCase {
-            index,
-            name,
-            value: values[0],
-            values,
-            case,
-        });
+        if keep {
+            pending.push((index, name, values, key, case));
+        }
     }
-    let name = cases[0].case.name.clone();
-    if cases[0].case.run.is_none() {
+    let parsed: Vec<Result<SweepCase, InputError>> = pending
+        .into_par_iter()
+        .map(|(index, name, values, key, case)| {
+            let case_text = toml::to_string(&case)
+                .map_err(|e| invalid(file, &key, format!("cannot write case {name}: {e}")))?;
+            let case = super::parse(&case_text, file)
+                .map_err(|e| invalid(file, &key, format!("{name}: {e}")))?;
+            Ok(SweepCase {
+                index,
+                name,
+                value: values[0],
+                values,
+                case,
+            })
+        })
+        .collect();
+    let mut cases = Vec::with_capacity(parsed.len());
+    let mut first = None;
+    for c in parsed {
+        let c = c?;
+        if c.index == 0 {
+            first = Some((c.case.name.clone(), c.case.run.is_none()));
+        }
+        if c.index == 0 && shard.is_some_and(|s| !s.selects(0)) {
+            continue;
+        }
+        cases.push(c);
+    }
+    if let Some((_, e)) = check_error {
+        return Err(e);
+    }
+    let (name, no_run) = first.expect("case 0 is always validated");
+    if no_run {
         return Err(invalid(
             file,
             "sweep",
@@ -239,6 +301,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Option<Sweep>, InputError> {
         parameter: parameters.join(","),
         parameters,
         cases,
+        cases_total: count,
         scenario_hash: format!("{:08x}", crc32fast::hash(text.as_bytes())),
     }))
 }

@@ -22,7 +22,7 @@ use serde_json::{Value, json};
 
 use crate::aero::StationQuantity;
 use crate::aero::station::station_output_name;
-use crate::files::{OutputError, write_atomic};
+use crate::files::{OutputError, Staged};
 use crate::pipeline::correlated::{CorrelatedLoads, SteadyLoads};
 use crate::pipeline::sweep::CaseRow;
 use crate::plot::{Corner, Figure, Series};
@@ -319,7 +319,7 @@ fn points_and_hull(
 }
 
 /// potato_<station>.svg for every station of an envelope.
-fn write_potatoes(dir: &Path, envelope: &Value) -> Result<(), OutputError> {
+fn stage_potatoes(staged: &mut Staged, dir: &Path, envelope: &Value) -> Result<(), OutputError> {
     for station in envelope["stations"].as_array().into_iter().flatten() {
         let units = &station["units"];
         let name = station["name"].as_str().unwrap_or("");
@@ -387,7 +387,8 @@ fn write_potatoes(dir: &Path, envelope: &Value) -> Result<(), OutputError> {
             series,
             legend: Corner::emptiest(&pts),
         }
-        .write(&dir.join(format!("potato_{name}.svg")))?;
+        .render()
+        .and_then(|svg| staged.write(&dir.join(format!("potato_{name}.svg")), svg.as_bytes()))?;
     }
     Ok(())
 }
@@ -400,19 +401,33 @@ pub fn write_envelope(
     output_units: &Value,
     rows: &[CaseRow],
 ) -> Result<bool, OutputError> {
+    let mut staged = Staged::new();
+    let wrote = stage_envelope(&mut staged, dir, scenario, output_units, rows)?;
+    staged.commit()?;
+    Ok(wrote)
+}
+
+/// [`write_envelope`] into `staged` (written with the other files staged there).
+pub fn stage_envelope(
+    staged: &mut Staged,
+    dir: &Path,
+    scenario: &str,
+    output_units: &Value,
+    rows: &[CaseRow],
+) -> Result<bool, OutputError> {
     if rows.iter().all(|r| r.correlated_loads.is_empty()) {
         return Ok(false);
     }
     let envelope = envelope_json(scenario, output_units, rows);
-    write_atomic(
+    staged.write(
         &dir.join("loads_envelope.json"),
         serde_json::to_string_pretty(&envelope)?.as_bytes(),
     )?;
-    write_atomic(
+    staged.write(
         &dir.join("loads_envelope.csv"),
         envelope_csv(&envelope).as_bytes(),
     )?;
-    write_potatoes(dir, &envelope)?;
+    stage_potatoes(staged, dir, &envelope)?;
     Ok(true)
 }
 

@@ -9,7 +9,8 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use crate::files::{OutputError, write_atomic};
+use crate::files::{OutputError, Staged};
+use crate::output::results::{merge_tables, parse_csv, stage_table, table_of};
 use crate::pipeline::sweep::{CaseRow, Shard};
 
 /// The output whose largest peak |value| names the overall critical case (`lift` without it).
@@ -155,19 +156,64 @@ pub fn write_summary(
     summary: &Value,
     rows: &[CaseRow],
 ) -> Result<(), OutputError> {
-    write_atomic(
+    write_summary_and_table(dir, stem, summary, rows, false)
+}
+
+/// [`write_summary`], and with `table` the results table of the rows ([`super::results`]):
+/// `results.csv` / `.arrow`, a shard's `results.shard-i-of-n.csv` / `.arrow`. All the files
+/// are written with one sync ([`Staged`]).
+pub fn write_summary_and_table(
+    dir: &Path,
+    stem: &str,
+    summary: &Value,
+    rows: &[CaseRow],
+    table: bool,
+) -> Result<(), OutputError> {
+    let mut staged = Staged::new();
+    staged.write(
         &dir.join(format!("{stem}.json")),
         serde_json::to_string_pretty(summary)?.as_bytes(),
     )?;
-    write_atomic(
+    staged.write(
         &dir.join(format!("{stem}.csv")),
         summary_csv(summary, rows).as_bytes(),
     )?;
+    if table {
+        let parameters = parameters_of(summary);
+        stage_table(
+            &mut staged,
+            dir,
+            &results_stem(summary),
+            &table_of(&parameters, rows),
+        )?;
+    }
     if summary["shard"].is_null() {
         let scenario = summary["scenario"].as_str().unwrap_or("");
-        super::envelope::write_envelope(dir, scenario, &summary["units"], rows)?;
+        super::envelope::stage_envelope(&mut staged, dir, scenario, &summary["units"], rows)?;
     }
-    Ok(())
+    staged.commit()
+}
+
+/// The sweep parameters of a summary (`parameters`, or `parameter` of older ones).
+fn parameters_of(summary: &Value) -> Vec<String> {
+    match summary["parameters"].as_array() {
+        Some(a) => a
+            .iter()
+            .filter_map(|p| p.as_str().map(str::to_string))
+            .collect(),
+        None => vec![summary["parameter"].as_str().unwrap_or("value").to_string()],
+    }
+}
+
+/// `results` or `results.shard-i-of-n`.
+fn results_stem(summary: &Value) -> String {
+    match (
+        summary["shard"]["index"].as_u64(),
+        summary["shard"]["count"].as_u64(),
+    ) {
+        (Some(i), Some(n)) => format!("results.shard-{i}-of-{n}"),
+        _ => "results".to_string(),
+    }
 }
 
 /// The critical cases of the headline outputs (lift, root bending, hinge moments, load factor).
@@ -315,8 +361,74 @@ pub fn merge(dir: &Path) -> Result<Value, OutputError> {
         None,
         &rows,
     );
-    write_summary(dir, "sweep_summary", &summary, &rows)?;
+    let table = merged_table(dir, count, &seen)?;
+    let mut staged = Staged::new();
+    staged.write(
+        &dir.join("sweep_summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    staged.write(
+        &dir.join("sweep_summary.csv"),
+        summary_csv(&summary, &rows).as_bytes(),
+    )?;
+    if let Some(table) = &table {
+        stage_table(&mut staged, dir, "results", table)?;
+    }
+    let scenario = summary["scenario"].as_str().unwrap_or("");
+    super::envelope::stage_envelope(&mut staged, dir, scenario, &summary["units"], &rows)?;
+    staged.commit()?;
     Ok(summary)
+}
+
+/// The shards' results tables (`results.shard-i-of-<count>.csv`) merged, when the shards
+/// wrote them: every shard's, holding exactly the cases of the shard summaries (`cases`).
+fn merged_table(
+    dir: &Path,
+    count: usize,
+    cases: &HashSet<usize>,
+) -> Result<Option<crate::output::results::Table>, OutputError> {
+    let mut parts = Vec::new();
+    for i in 0..count {
+        let path = dir.join(format!("results.shard-{i}-of-{count}.csv"));
+        match std::fs::read_to_string(&path) {
+            Ok(text) => parts.push(parse_csv(&text, &path)?),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                if !parts.is_empty() {
+                    return Err(merge_error(format!(
+                        "{}: missing, while other shards wrote their results table",
+                        path.display()
+                    )));
+                }
+            }
+            Err(e) => return Err(merge_error(format!("cannot read {}: {e}", path.display()))),
+        }
+    }
+    if parts.is_empty() {
+        return Ok(None);
+    }
+    if parts.len() != count {
+        return Err(merge_error(format!(
+            "{}: results tables of {} of {count} shards (results.shard-i-of-{count}.csv)",
+            dir.display(),
+            parts.len()
+        )));
+    }
+    let table = merge_tables(parts);
+    let indices = crate::output::results::indices(&table);
+    let mut tabled: Vec<usize> = indices.iter().map(|&i| i as usize).collect();
+    tabled.sort_unstable();
+    let mut expected: Vec<usize> = cases.iter().copied().collect();
+    expected.sort_unstable();
+    if tabled != expected {
+        return Err(merge_error(format!(
+            "{}: the shards' results tables hold other cases ({} rows) than their summaries \
+             ({} cases)",
+            dir.display(),
+            tabled.len(),
+            expected.len()
+        )));
+    }
+    Ok(Some(table))
 }
 
 /// What every shard summary of one sweep shares.

@@ -41,6 +41,9 @@ pub struct Sweep {
     pub parameter: String,
     pub parameters: Vec<String>,
     pub cases: Vec<SweepCase>,
+    /// How many cases the sweep has: `cases.len()`, or more when only a shard's cases were
+    /// kept ([`crate::input::sweep::parse_selected`]).
+    pub cases_total: usize,
     /// CRC-32 (hex) of the scenario text: shards of one sweep carry the same, and
     /// `sweep-summary` refuses to merge others.
     pub scenario_hash: String,

@@ -180,3 +180,137 @@ fn a_stopped_campaign_runs_no_case() {
         ["interrupted (Ctrl-C): 24 of 24 cases not run"]
     );
 }
+
+/// `doublet run` of a campaign with `files = ["table"]`, unsharded and as 4 shards merged by
+/// `doublet sweep-summary`: no case folders; the merged sweep_summary.json / .csv, results
+/// table (CSV, and Arrow IPC with the `arrow` feature), loads envelope and potato plots equal
+/// the unsharded run's byte for byte.
+#[test]
+fn a_sharded_table_campaign_merges_to_the_unsharded_files() {
+    let dir = temp_dir("campaign", "cli");
+    let file = dir.join("goland.toml");
+    std::fs::write(&file, goland_campaign("[\"table\"]")).unwrap();
+    let run = |out: &std::path::Path, shard: Option<&str>| {
+        let mut args = vec![
+            "run".to_string(),
+            file.display().to_string(),
+            "--out".into(),
+            out.display().to_string(),
+        ];
+        if let Some(s) = shard {
+            args.extend(["--shard".to_string(), s.to_string()]);
+        }
+        crate::common::doublet_ok(args)
+    };
+    let whole = dir.join("whole");
+    run(&whole, None);
+    let mut written: Vec<String> = std::fs::read_dir(&whole)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    written.sort();
+    let mut expected = vec![
+        "loads_envelope.csv",
+        "loads_envelope.json",
+        "potato_mid.svg",
+        "potato_root.svg",
+        "results.csv",
+        "sweep_summary.csv",
+        "sweep_summary.json",
+    ];
+    if cfg!(feature = "arrow") {
+        expected.insert(4, "results.arrow");
+    }
+    assert_eq!(
+        written, expected,
+        "one table, no case folders, no temporary files"
+    );
+    let sharded = dir.join("sharded");
+    for i in 0..4 {
+        run(&sharded, Some(&format!("{i}/4")));
+    }
+    assert!(sharded.join("results.shard-3-of-4.csv").is_file());
+    crate::common::doublet_ok(["sweep-summary", sharded.to_str().unwrap()]);
+    for f in &expected {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(sharded.join(f)).unwrap();
+        assert!(
+            a == b,
+            "{f}: the merged file differs from the unsharded one"
+        );
+    }
+    // The table holds the rows of sweep_summary.json, number for number.
+    let summary = crate::common::read_json(&whole.join("sweep_summary.json"));
+    let text = std::fs::read_to_string(whole.join("results.csv")).unwrap();
+    let table = doublet::output::results::parse_csv(&text, &whole.join("results.csv")).unwrap();
+    let column = |name: &str| table.columns.iter().position(|c| c == name).unwrap();
+    let cases = summary["cases"].as_array().unwrap();
+    assert_eq!(table.rows.len(), 60);
+    for (row, case) in table.rows.iter().zip(cases) {
+        use doublet::output::results::Cell;
+        assert_eq!(row[0], Some(Cell::Index(case["index"].as_u64().unwrap())));
+        for p in case["peaks"].as_array().unwrap() {
+            let o = p["output"].as_str().unwrap();
+            assert_eq!(
+                row[column(&format!("{o}.max_abs"))],
+                Some(Cell::Number(p["max_abs"].as_f64().unwrap())),
+                "{o}"
+            );
+        }
+        let c = &case["correlated_loads"][3];
+        let stem = format!(
+            "station.{}.{}.{}",
+            c["station"].as_str().unwrap(),
+            c["quantity"].as_str().unwrap(),
+            c["extreme"].as_str().unwrap()
+        );
+        assert_eq!(
+            row[column(&format!("{stem}.torsion"))],
+            Some(Cell::Number(c["torsion"].as_f64().unwrap()))
+        );
+    }
+    #[cfg(feature = "arrow")]
+    arrow_equals_csv(&std::fs::read(whole.join("results.arrow")).unwrap(), &table);
+}
+
+/// The Arrow IPC file read back (arrow-ipc's reader): the same columns, and every cell the
+/// CSV's, bits included.
+#[cfg(feature = "arrow")]
+fn arrow_equals_csv(bytes: &[u8], table: &doublet::output::results::Table) {
+    use arrow_array::{Array, BooleanArray, Float64Array, StringArray, UInt64Array};
+    use doublet::output::results::Cell;
+    let reader = arrow_ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes), None).unwrap();
+    let batches: Vec<_> = reader.map(|b| b.unwrap()).collect();
+    assert_eq!(batches.len(), 1);
+    let batch = &batches[0];
+    let names: Vec<String> = batch
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect();
+    assert_eq!(names, table.columns);
+    for (j, name) in table.columns.iter().enumerate() {
+        let a = batch.column(j);
+        for (i, row) in table.rows.iter().enumerate() {
+            let cell = if a.is_null(i) {
+                None
+            } else if let Some(v) = a.as_any().downcast_ref::<Float64Array>() {
+                Some(Cell::Number(v.value(i)))
+            } else if let Some(v) = a.as_any().downcast_ref::<UInt64Array>() {
+                Some(Cell::Index(v.value(i)))
+            } else if let Some(v) = a.as_any().downcast_ref::<StringArray>() {
+                Some(Cell::Text(v.value(i).to_string()))
+            } else if let Some(v) = a.as_any().downcast_ref::<BooleanArray>() {
+                Some(Cell::Flag(v.value(i)))
+            } else {
+                panic!("column {name}: unexpected type {:?}", a.data_type())
+            };
+            let bits = |c: &Option<Cell>| match c {
+                Some(Cell::Number(v)) => format!("{:x}", v.to_bits()),
+                other => format!("{other:?}"),
+            };
+            assert_eq!(bits(&cell), bits(&row[j]), "{name}, row {i}");
+        }
+    }
+}
