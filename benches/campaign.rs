@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 
 use doublet::input::sweep;
 use doublet::output::run::write_files;
-use doublet::output::sweep::{summary_json, write_summary};
+use doublet::output::sweep::{summary_json, write_summary_and_table};
 use doublet::pipeline::campaign;
 use doublet::pipeline::sweep::{SweepRun, run};
 use doublet::progress::{Progress, Silent};
@@ -101,7 +101,8 @@ fn campaign(text: &str, dir: &Path, way: Way) -> Timed {
         None,
         &out.rows,
     );
-    write_summary(dir, "sweep_summary", &summary, &out.rows).unwrap();
+    // The table layout writes its results table with the summary (one sync).
+    write_summary_and_table(dir, "sweep_summary", &summary, &out.rows, way != Way::Old).unwrap();
     let end = Instant::now();
     let started = phases
         .cases_started

@@ -174,8 +174,16 @@ pub struct Mesh {
 impl Mesh {
     /// Cuts every surface into elements and appends the images of mirrored surfaces.
     pub fn new(surfaces: Vec<SurfaceSpec>) -> Mesh {
-        let mut elements = Vec::new();
-        let mut strips = Vec::new();
+        // Sized once (images included): a campaign builds a mesh per case.
+        let (mut n_elements, mut n_strips) = (0, 0);
+        for s in &surfaces {
+            let copies = if s.has_image() { 2 } else { 1 };
+            let strips = s.span_divisions.len().saturating_sub(1);
+            n_strips += copies * strips;
+            n_elements += copies * strips * s.chord_divisions.len().saturating_sub(1);
+        }
+        let mut elements = Vec::with_capacity(n_elements);
+        let mut strips = Vec::with_capacity(n_strips);
         for (s, surface) in surfaces.iter().enumerate() {
             let normal = surface.normal();
             for span in surface.span_divisions.windows(2) {

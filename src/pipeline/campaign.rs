@@ -41,7 +41,7 @@ use super::{Case, PipelineError, RunResult, RunWarning};
 use crate::aero::StationQuantity;
 use crate::aero::station::station_output_name;
 use crate::progress::Progress;
-use crate::sim::batch::{BLOCK, Rows, Stacked, run_block};
+use crate::sim::batch::{BLOCK, Peaks, Rows, Stacked, run_block};
 use crate::sim::gust::Gust;
 use crate::sim::integrate::zero_order_hold;
 use crate::sim::simulate::TimeGrid;
@@ -303,8 +303,7 @@ fn run_cases(
             out
         })
         .collect();
-    let mut best = vec![[0.0f64; BLOCK]; p];
-    let mut best_step = vec![[0usize; BLOCK]; p];
+    let mut peaks = Peaks::new(p);
     let mut interrupted = false;
     let mut buffer = vec![0.0; m];
     let last = run_block(
@@ -319,17 +318,8 @@ fn run_cases(
                 }
             }
         },
+        &mut peaks,
         &mut |k, y: &Rows| {
-            // CaseRow::of: the first step of the largest |y| (a NaN never is).
-            for ((row, b), s) in y.iter().zip(&mut best).zip(&mut best_step) {
-                for w in 0..BLOCK {
-                    let a = row[w].abs();
-                    if a > b[w] {
-                        b[w] = a;
-                        s[w] = k;
-                    }
-                }
-            }
             // station_peaks: the first step of the largest (smallest) finite value.
             for (w, case) in extremes.iter_mut().enumerate() {
                 for (_, e) in case.iter_mut() {
@@ -385,8 +375,8 @@ fn run_cases(
                 .map(|(i, s)| OutputPeak {
                     output: s.name.clone(),
                     unit: s.unit.clone(),
-                    max_abs: best[i][w],
-                    time_of_max_abs: best_step[i][w] as f64 * dt,
+                    max_abs: peaks.max_abs[i][w],
+                    time_of_max_abs: peaks.step[i][w] as f64 * dt,
                 })
                 .collect();
             let correlated_loads = extremes[w]

@@ -26,14 +26,15 @@ use super::integrate::Discrete;
 /// Cases per block (columns of X): one AVX-512 vector, two AVX2 vectors of f64.
 pub const BLOCK: usize = 8;
 
-/// Rows of [Φ; C] formed together (register tile).
-const TILE: usize = 4;
+/// Rows of [Φ; C] formed together (register tile: TILE x BLOCK accumulators).
+const TILE: usize = 8;
 
 /// One block's columns: `[f64; BLOCK]` per row (a state, input or output).
 pub type Rows = [[f64; BLOCK]];
 
-/// The stacked matrices [Φ; C] and [Γ; D] of one discrete model, row-major, padded with zero
-/// rows to a multiple of the tile.
+/// The stacked matrices [Φ; C] and [Γ; D] of one discrete model, padded with zero rows to a
+/// multiple of the tile, stored tile by tile, column by column within a tile (the TILE
+/// entries of one column of a tile contiguous), the order the kernel reads them.
 #[derive(Debug, Clone)]
 pub struct Stacked {
     /// States, inputs, outputs.
@@ -42,9 +43,9 @@ pub struct Stacked {
     pub p: usize,
     /// n + p rounded up to the tile.
     rows: usize,
-    /// [Φ; C], rows x n.
+    /// [Φ; C], rows x n: entry (r, j) at (r / TILE) n TILE + j TILE + r % TILE.
     mx: Vec<f64>,
-    /// [Γ; D], rows x m.
+    /// [Γ; D], rows x m, likewise.
     mu: Vec<f64>,
 }
 
@@ -63,16 +64,17 @@ impl Stacked {
         let rows = (n + p).div_ceil(TILE) * TILE;
         let mut mx = vec![0.0; rows * n];
         let mut mu = vec![0.0; rows * m];
+        let at = |r: usize, j: usize, cols: usize| (r / TILE) * cols * TILE + j * TILE + r % TILE;
         for r in 0..n + p {
             for j in 0..n {
-                mx[r * n + j] = if r < n {
+                mx[at(r, j, n)] = if r < n {
                     discrete.phi[(r, j)]
                 } else {
                     c[(r - n, j)]
                 };
             }
             for j in 0..m {
-                mu[r * m + j] = if r < n {
+                mu[at(r, j, m)] = if r < n {
                     discrete.gamma[(r, j)]
                 } else {
                     d[(r - n, j)]
@@ -91,27 +93,28 @@ impl Stacked {
 }
 
 /// Runs one block from X = 0 over steps k = 0 ..= `steps`: at each k, `input(k, U)` fills the
-/// inputs (m rows; unused columns left 0), then `observe(k, Y)` sees the outputs (p rows) and
-/// returns whether to go on; a `false` ends the loop after that step's outputs, like `stop` in
-/// [`super::simulate::simulate`]. Returns the last k observed.
+/// inputs (m rows; unused columns left 0), `peaks` takes in the outputs (p rows), then
+/// `observe(k, Y)` sees them and returns whether to go on; a `false` ends the loop after that
+/// step's outputs, like `stop` in [`super::simulate::simulate`]. Returns the last k observed.
 pub fn run_block(
     model: &Stacked,
     steps: usize,
     input: &mut dyn FnMut(usize, &mut Rows),
+    peaks: &mut Peaks,
     observe: &mut dyn FnMut(usize, &Rows) -> bool,
 ) -> usize {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU has AVX-512F (checked just above).
-            return unsafe { run_block_avx512(model, steps, input, observe) };
+            return unsafe { run_block_avx512(model, steps, input, peaks, observe) };
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { run_block_avx2(model, steps, input, observe) };
+            return unsafe { run_block_avx2(model, steps, input, peaks, observe) };
         }
     }
-    run_block_generic(model, steps, input, observe)
+    run_block_generic(model, steps, input, peaks, observe)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -120,9 +123,10 @@ fn run_block_avx512(
     model: &Stacked,
     steps: usize,
     input: &mut dyn FnMut(usize, &mut Rows),
+    peaks: &mut Peaks,
     observe: &mut dyn FnMut(usize, &Rows) -> bool,
 ) -> usize {
-    run_block_generic(model, steps, input, observe)
+    run_block_generic(model, steps, input, peaks, observe)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -131,9 +135,10 @@ fn run_block_avx2(
     model: &Stacked,
     steps: usize,
     input: &mut dyn FnMut(usize, &mut Rows),
+    peaks: &mut Peaks,
     observe: &mut dyn FnMut(usize, &Rows) -> bool,
 ) -> usize {
-    run_block_generic(model, steps, input, observe)
+    run_block_generic(model, steps, input, peaks, observe)
 }
 
 #[inline(always)]
@@ -141,6 +146,7 @@ fn run_block_generic(
     model: &Stacked,
     steps: usize,
     input: &mut dyn FnMut(usize, &mut Rows),
+    peaks: &mut Peaks,
     observe: &mut dyn FnMut(usize, &Rows) -> bool,
 ) -> usize {
     let (n, m) = (model.n, model.m);
@@ -150,12 +156,44 @@ fn run_block_generic(
     for k in 0..=steps {
         input(k, &mut u);
         stacked_product(model, &x, &u, &mut z);
-        if !observe(k, &z[n..n + model.p]) {
+        let y = &z[n..n + model.p];
+        peaks.update(k, y);
+        if !observe(k, y) {
             return k;
         }
         x.copy_from_slice(&z[..n]);
     }
     steps
+}
+
+/// The largest |y| of every output and its first step, per column, while a block runs
+/// (`CaseRow::of`'s peaks: a NaN never is the largest).
+#[derive(Debug, Clone)]
+pub struct Peaks {
+    pub max_abs: Vec<[f64; BLOCK]>,
+    pub step: Vec<[usize; BLOCK]>,
+}
+
+impl Peaks {
+    /// For `p` outputs: 0 at step 0 until a larger |y| comes.
+    pub fn new(p: usize) -> Peaks {
+        Peaks {
+            max_abs: vec![[0.0; BLOCK]; p],
+            step: vec![[0; BLOCK]; p],
+        }
+    }
+
+    #[inline(always)]
+    fn update(&mut self, k: usize, y: &Rows) {
+        for ((row, best), step) in y.iter().zip(&mut self.max_abs).zip(&mut self.step) {
+            for w in 0..BLOCK {
+                let a = row[w].abs();
+                let larger = a > best[w];
+                best[w] = if larger { a } else { best[w] };
+                step[w] = if larger { k } else { step[w] };
+            }
+        }
+    }
 }
 
 /// Z = [Φ; C] X + [Γ; D] U, each element summed in column order (see the module doc).
@@ -178,22 +216,22 @@ fn stacked_product(model: &Stacked, x: &Rows, u: &Rows, z: &mut Rows) {
     }
 }
 
-/// TILE rows of a row-major matrix `a` (`cols` columns) times `v` (`cols` rows):
-/// `a_r0 v_0`, then `+ a_rj v_j` for j = 1, 2, ... (`cols` >= 1).
+/// One tile (TILE rows, column by column: entry (r, j) at j TILE + r) of a matrix with
+/// `cols` columns times `v` (`cols` rows): `a_r0 v_0`, then `+ a_rj v_j` for j = 1, 2, ...
+/// (`cols` >= 1).
 #[inline(always)]
 fn product_tile(a: &[f64], cols: usize, v: &Rows) -> [[f64; BLOCK]; TILE] {
     let mut acc = [[0.0; BLOCK]; TILE];
+    let a0: &[f64; TILE] = a[..TILE].try_into().expect("a whole tile");
     for r in 0..TILE {
-        let a_r0 = a[r * cols];
         for w in 0..BLOCK {
-            acc[r][w] = a_r0 * v[0][w];
+            acc[r][w] = a0[r] * v[0][w];
         }
     }
-    for (j, vj) in v.iter().enumerate().take(cols).skip(1) {
+    for (aj, vj) in a.chunks_exact(TILE).zip(v).take(cols).skip(1) {
         for r in 0..TILE {
-            let a_rj = a[r * cols + j];
             for w in 0..BLOCK {
-                acc[r][w] += a_rj * vj[w];
+                acc[r][w] += aj[r] * vj[w];
             }
         }
     }
@@ -224,7 +262,7 @@ mod tests {
     /// state and output counts are not multiples of the tile.
     #[test]
     fn a_block_equals_the_per_case_recursion_bit_for_bit() {
-        let (n, m, p, steps) = (7, 3, 5, 200);
+        let (n, m, p, steps) = (7, 3, 11, 200);
         let mut a = DMatrix::from_vec(n, n, values(1, n * n));
         for i in 0..n {
             a[(i, i)] -= 3.0; // stable
@@ -238,6 +276,7 @@ mod tests {
             .map(|w| values(10 + w as u64, m * (steps + 1)))
             .collect();
         let mut seen = vec![vec![Vec::new(); BLOCK]; steps + 1];
+        let mut peaks = Peaks::new(p);
         let last = run_block(
             &stacked,
             steps,
@@ -248,6 +287,7 @@ mod tests {
                     }
                 }
             },
+            &mut peaks,
             &mut |k, y| {
                 for w in 0..BLOCK {
                     seen[k][w] = y.iter().map(|row| row[w]).collect();
@@ -258,12 +298,25 @@ mod tests {
         assert_eq!(last, steps);
         for w in 0..BLOCK {
             let mut x = DVector::<f64>::zeros(n);
+            let mut best = vec![(0.0f64, 0usize); p];
             for k in 0..=steps {
                 let u = DVector::from_column_slice(&inputs[w][k * m..(k + 1) * m]);
                 let y = &c * &x + &d * &u;
                 let bits = |v: &[f64]| v.iter().map(|e| e.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(y.as_slice()), bits(&seen[k][w]), "case {w}, step {k}");
+                for (b, v) in best.iter_mut().zip(y.iter()) {
+                    if v.abs() > b.0 {
+                        *b = (v.abs(), k);
+                    }
+                }
                 x = discrete.step(&x, &u);
+            }
+            for (i, b) in best.iter().enumerate() {
+                assert_eq!(
+                    (peaks.max_abs[i][w], peaks.step[i][w]),
+                    *b,
+                    "peak {i}, case {w}"
+                );
             }
         }
     }
@@ -282,10 +335,52 @@ mod tests {
             &DMatrix::zeros(1, 1),
         );
         let mut calls = 0;
-        let last = run_block(&stacked, 100, &mut |_, _| {}, &mut |k, _| {
+        let mut peaks = Peaks::new(1);
+        let last = run_block(&stacked, 100, &mut |_, _| {}, &mut peaks, &mut |k, _| {
             calls += 1;
             k < 7
         });
         assert_eq!((last, calls), (7, 8));
+    }
+}
+
+#[cfg(test)]
+mod timing {
+    use super::*;
+    use crate::sim::integrate::zero_order_hold;
+
+    /// `cargo test --release --lib batch_timing -- --ignored --nocapture`: ns per block-step
+    /// of the bundled section's shape (22 states, 4 inputs, 17 outputs), the best of 7.
+    #[test]
+    #[ignore]
+    fn batch_timing() {
+        let (n, m, p, steps) = (22, 4, 17, 3000);
+        let mut a = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 * 0.01);
+        for i in 0..n {
+            a[(i, i)] -= 5.0;
+        }
+        let b = DMatrix::from_fn(n, m, |i, j| (i + j) as f64 * 0.1);
+        let c = DMatrix::from_fn(p, n, |i, j| (i * j % 5) as f64);
+        let d = DMatrix::from_fn(p, m, |i, j| (i + 2 * j) as f64);
+        let stacked = Stacked::new(&zero_order_hold(&a, &b, 0.0005), &c, &d);
+        let mut best = f64::INFINITY;
+        for _ in 0..7 {
+            let t = std::time::Instant::now();
+            for _ in 0..20 {
+                let mut peaks = Peaks::new(p);
+                run_block(
+                    &stacked,
+                    steps,
+                    &mut |k, u| u[0] = [(k as f64 * 0.01).sin(); BLOCK],
+                    &mut peaks,
+                    &mut |_, _| true,
+                );
+            }
+            best = best.min(t.elapsed().as_secs_f64() / (20.0 * (steps + 1) as f64));
+        }
+        println!(
+            "batch: {:.1} ns per block-step of {BLOCK} cases",
+            best * 1e9
+        );
     }
 }
