@@ -23,16 +23,13 @@ fn script(name: &str, scenario: &Path, out: &Path) -> Command {
     c
 }
 
-#[test]
-fn four_parallel_shards_merge_to_the_unsharded_summary() {
-    let dir = common::temp_dir("distributed", "slurm");
-    let scenario = Scenario::bundled("section_gust_length_sweep")
-        .set("simulation.duration", 0.5)
-        .write(&dir);
+/// `scenario` run as 4 parallel Slurm shard processes (shard.sbatch) merged by merge.sbatch
+/// into `dir/sharded`, and unsharded into `dir/direct`: the two folders.
+fn sharded_and_direct(dir: &Path, scenario: &Path) -> (PathBuf, PathBuf) {
     let sharded = dir.join("sharded");
     let children: Vec<_> = (0..4)
         .map(|i| {
-            script("shard.sbatch", &scenario, &sharded)
+            script("shard.sbatch", scenario, &sharded)
                 .env("SLURM_ARRAY_TASK_ID", i.to_string())
                 .env("SLURM_ARRAY_TASK_COUNT", "4")
                 .stdout(Stdio::null())
@@ -43,9 +40,7 @@ fn four_parallel_shards_merge_to_the_unsharded_summary() {
     for mut child in children {
         assert!(child.wait().unwrap().success(), "a shard failed");
     }
-    let merged = script("merge.sbatch", &scenario, &sharded)
-        .output()
-        .unwrap();
+    let merged = script("merge.sbatch", scenario, &sharded).output().unwrap();
     assert!(
         merged.status.success(),
         "{}",
@@ -58,6 +53,16 @@ fn four_parallel_shards_merge_to_the_unsharded_summary() {
         "--out".as_ref(),
         direct.as_os_str(),
     ]);
+    (sharded, direct)
+}
+
+#[test]
+fn four_parallel_shards_merge_to_the_unsharded_summary() {
+    let dir = common::temp_dir("distributed", "slurm");
+    let scenario = Scenario::bundled("section_gust_length_sweep")
+        .set("simulation.duration", 0.5)
+        .write(&dir);
+    let (sharded, direct) = sharded_and_direct(&dir, &scenario);
     for file in ["sweep_summary.json", "sweep_summary.csv"] {
         let a = std::fs::read(sharded.join(file)).unwrap();
         let b = std::fs::read(direct.join(file)).unwrap();
@@ -134,35 +139,7 @@ fn the_100k_campaign_example_merges_to_the_unsharded_run() {
              \"flight.airspeed\" = [101.0, 116.0, 132.0] }",
         )
         .write(&dir);
-    let sharded = dir.join("sharded");
-    let children: Vec<_> = (0..4)
-        .map(|i| {
-            script("shard.sbatch", &scenario, &sharded)
-                .env("SLURM_ARRAY_TASK_ID", i.to_string())
-                .env("SLURM_ARRAY_TASK_COUNT", "4")
-                .stdout(Stdio::null())
-                .spawn()
-                .expect("bash")
-        })
-        .collect();
-    for mut child in children {
-        assert!(child.wait().unwrap().success(), "a shard failed");
-    }
-    let merged = script("merge.sbatch", &scenario, &sharded)
-        .output()
-        .unwrap();
-    assert!(
-        merged.status.success(),
-        "{}",
-        String::from_utf8_lossy(&merged.stderr)
-    );
-    let direct = dir.join("direct");
-    common::doublet_ok([
-        "run".as_ref(),
-        scenario.as_os_str(),
-        "--out".as_ref(),
-        direct.as_os_str(),
-    ]);
+    let (sharded, direct) = sharded_and_direct(&dir, &scenario);
     let mut files = vec![
         "sweep_summary.json",
         "sweep_summary.csv",

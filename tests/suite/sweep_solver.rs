@@ -45,6 +45,17 @@ fn surface(
     )
 }
 
+/// max |a - b| and max |b| over the elements.
+fn largest_difference(a: &[Complex64], b: &[Complex64]) -> (f64, f64) {
+    let scale = b.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let e = a
+        .iter()
+        .zip(b)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    (e, scale)
+}
+
 fn check(model: &AeroModel) {
     let mut swept = Vec::new();
     let steps = model.solve_sweep(&KS, |r| swept.push(r));
@@ -70,13 +81,7 @@ fn check(model: &AeroModel) {
         let direct = model.solve_double_precision(k);
         assert_eq!(s.reduced_frequency, k);
         for mode in 0..direct.pressure.len() {
-            let (ps, pd) = (&s.pressure[mode], &direct.pressure[mode]);
-            let scale = pd.iter().map(|p| p.norm()).fold(0.0, f64::max);
-            let e = ps
-                .iter()
-                .zip(pd)
-                .map(|(a, b)| (a - b).norm())
-                .fold(0.0, f64::max);
+            let (e, scale) = largest_difference(&s.pressure[mode], &direct.pressure[mode]);
             // GMRES stops at a relative residual of 1e-12 (SWEEP_TOLERANCE); the pressures
             // then agree to the condition number times that (measured 1e-14 .. 2e-12).
             assert!(e <= 1e-10 * scale, "k {k}: {e:e} of {scale:e} ({steps:?})");
@@ -193,12 +198,7 @@ fn mixed_precision_refines_a_well_conditioned_system_to_the_sweep_tolerance() {
     // Against the f64 LU: the error is at most the condition number (2) times the residual.
     let mut direct = vec![w.clone()];
     solve_in_place(copy(&d), &mut direct);
-    let scale = direct[0].iter().map(|c| c.norm()).fold(0.0, f64::max);
-    let e = mixed[0]
-        .iter()
-        .zip(&direct[0])
-        .map(|(a, b)| (a - b).norm())
-        .fold(0.0, f64::max);
+    let (e, scale) = largest_difference(&mixed[0], &direct[0]);
     assert!(e <= 4.0 * SWEEP_TOLERANCE * scale * 80f64.sqrt(), "{e:e}");
 }
 
@@ -236,12 +236,7 @@ fn a_single_solve_above_the_mixed_precision_order_gives_the_f64_pressures() {
     let mixed = model.solve(k);
     let direct = model.solve_double_precision(k);
     for (ps, pd) in mixed.pressure.iter().zip(&direct.pressure) {
-        let scale = pd.iter().map(|p| p.norm()).fold(0.0, f64::max);
-        let e = ps
-            .iter()
-            .zip(pd)
-            .map(|(a, b)| (a - b).norm())
-            .fold(0.0, f64::max);
+        let (e, scale) = largest_difference(ps, pd);
         // As in `check`: residual 1e-12, pressures to the condition number times it.
         assert!(e <= 1e-10 * scale, "{e:e} of {scale:e}");
         assert!(e > 0.0, "the f32 route was not taken");
