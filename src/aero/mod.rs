@@ -62,9 +62,9 @@ pub const SWEEP_TOLERANCE: f64 = 1e-12;
 pub const REFINEMENT_STEPS: usize = 12;
 
 /// The order of D from which [`AeroModel::solve`] factors it in single precision
-/// ([`solve_mixed`]). The f32 LU takes half the f64 one's time and the refinement's 2-4
-/// GMRES steps (each a product with D and a pair of triangular solves, O(n²)) cost a few
-/// percent of it at n = 1600 (`cargo bench --bench dpm`, README "Speed"); below some
+/// ([`solve_mixed`]). At n = 1600 the f32 LU with the refinement's 2-4 GMRES steps (each a
+/// product with D and a pair of triangular solves, O(n²)) takes 0.53-0.62 of the f64 LU's
+/// time (`cargo bench --bench dpm`, README "Speed"); below some
 /// hundreds of unknowns the assembly outweighs the LU, and the small bundled models keep the
 /// f64 solution bit for bit.
 pub const MIXED_PRECISION_MIN_UNKNOWNS: usize = 1000;
