@@ -34,8 +34,8 @@ use super::correlated::{CorrelatedLoads, EXTREMES, steady_loads};
 use super::fit_cache::FitCache;
 use super::run::write_inputs_at;
 use super::sweep::{
-    CaseRow, Outcome, OutputPeak, Shard, Sweep, SweepCase, SweepRun, fit_of, fits_by_mach, gather,
-    selected_cases, simulate_case, steady_loads_warning,
+    CaseRow, Outcome, OutputPeak, Shard, Sweep, SweepCase, SweepRun, fit_of, gather, simulate_case,
+    start, steady_loads_warning,
 };
 use super::{Case, PipelineError, RunResult, RunWarning};
 use crate::aero::StationQuantity;
@@ -73,13 +73,7 @@ pub fn run<E: std::fmt::Display>(
     stop: &AtomicBool,
     write_case: impl Fn(&SweepCase, &RunResult) -> Result<Vec<String>, E> + Sync,
 ) -> Result<SweepRun, PipelineError> {
-    let selected = selected_cases(sweep, shard);
-    let (fits, cache_warnings, cache_hits) = fits_by_mach(&selected, cache, progress)?;
-    progress.start(
-        &format!("sweep {}", sweep.parameter),
-        selected.len() as u64,
-        "cases",
-    );
+    let (selected, fits, cache_warnings, cache_hits) = start(sweep, shard, cache, progress)?;
     let mut clock = Instant::now();
     let mut phases = Vec::new();
     let mut lap = |name: &'static str| {
@@ -347,16 +341,7 @@ fn run_cases(
         .map(|(w, case)| {
             let (_, setup) = setups[w];
             let fit = fit_of(fits, &case.case).expect("batched cases have their fit");
-            let mut warnings: Vec<RunWarning> = fit
-                .warnings
-                .iter()
-                .cloned()
-                .map(RunWarning::Aerodynamics)
-                .collect();
-            warnings.extend(case.case.mach_mismatch(setup));
-            if max_re > 0.0 {
-                warnings.push(RunWarning::Unstable { max_real: max_re });
-            }
+            let mut warnings = case.case.open_loop_warnings(fit, setup, max_re);
             if interrupted {
                 warnings.push(RunWarning::Interrupted {
                     at: last as f64 * dt,

@@ -184,17 +184,8 @@ impl Case {
             None => self.build_model(progress)?,
         };
         let (plant, setup) = self.run_setup("run")?;
-        let mut warnings: Vec<RunWarning> = fit
-            .warnings
-            .iter()
-            .cloned()
-            .map(RunWarning::Aerodynamics)
-            .collect();
-        warnings.extend(self.mach_mismatch(setup));
         let max_re = model.max_real_eigenvalue();
-        if max_re > 0.0 {
-            warnings.push(RunWarning::Unstable { max_real: max_re });
-        }
+        let mut warnings = self.open_loop_warnings(&fit, setup, max_re);
         let feedback = match &setup.feedback {
             Some(g) => {
                 Some(
@@ -261,6 +252,30 @@ impl Case {
 
     /// The aerodynamics use the Mach number of the flow; the airspeed and altitude imply
     /// their own (ISA, in SI: the airspeed and altitude are taken to metres).
+    /// A run's warnings before its time loop: the fit's, a flight point whose Mach differs
+    /// from the aerodynamics' ([`Self::mach_mismatch`]), and an unstable open loop
+    /// (`max_real_eigenvalue` > 0), in that order.
+    pub(crate) fn open_loop_warnings(
+        &self,
+        fit: &rfa::Fit,
+        setup: &RunSetup,
+        max_real_eigenvalue: f64,
+    ) -> Vec<RunWarning> {
+        let mut warnings: Vec<RunWarning> = fit
+            .warnings
+            .iter()
+            .cloned()
+            .map(RunWarning::Aerodynamics)
+            .collect();
+        warnings.extend(self.mach_mismatch(setup));
+        if max_real_eigenvalue > 0.0 {
+            warnings.push(RunWarning::Unstable {
+                max_real: max_real_eigenvalue,
+            });
+        }
+        warnings
+    }
+
     pub(crate) fn mach_mismatch(&self, setup: &RunSetup) -> Option<RunWarning> {
         let metre = self.units.metre();
         let implied =

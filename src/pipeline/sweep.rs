@@ -177,13 +177,7 @@ pub fn run<E: std::fmt::Display>(
     stop: &AtomicBool,
     write_case: impl Fn(&SweepCase, &RunResult) -> Result<Vec<String>, E> + Sync,
 ) -> Result<SweepRun, PipelineError> {
-    let selected = selected_cases(sweep, shard);
-    let (fits, cache_warnings, cache_hits) = fits_by_mach(&selected, cache, progress)?;
-    progress.start(
-        &format!("sweep {}", sweep.parameter),
-        selected.len() as u64,
-        "cases",
-    );
+    let (selected, fits, cache_warnings, cache_hits) = start(sweep, shard, cache, progress)?;
     let results: Vec<Outcome> = selected
         .par_iter()
         .map(|case| simulate_case(case, &fits, progress, stop, &write_case))
@@ -196,6 +190,26 @@ pub fn run<E: std::fmt::Display>(
         cache_warnings,
         results,
     ))
+}
+
+/// What a sweep's run does before its cases ([`run`], [`super::campaign::run`]): the cases
+/// `shard` selects, their fits ([`fits_by_mach`], with the cache's warnings and hits), and the
+/// case counter started.
+#[allow(clippy::type_complexity)]
+pub(super) fn start<'a>(
+    sweep: &'a Sweep,
+    shard: Option<Shard>,
+    cache: Option<&FitCache>,
+    progress: &dyn Progress,
+) -> Result<(Vec<&'a SweepCase>, Vec<(u64, rfa::Fit)>, Vec<String>, usize), PipelineError> {
+    let selected = selected_cases(sweep, shard);
+    let (fits, cache_warnings, cache_hits) = fits_by_mach(&selected, cache, progress)?;
+    progress.start(
+        &format!("sweep {}", sweep.parameter),
+        selected.len() as u64,
+        "cases",
+    );
+    Ok((selected, fits, cache_warnings, cache_hits))
 }
 
 /// The cases of `sweep` that `shard` selects, in order.
